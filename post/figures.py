@@ -142,6 +142,22 @@ def _nearest_rows(zs_available, wanted):
     return out
 
 
+def _to_bridge_volume(bins, window, quantity, cont, col):
+    """Continuum values cont[col] of field ``quantity`` as mean bridge volumes:
+    q * Q_b / q_sim of the same bin in ``window`` (NaN where q_sim is 0 or missing)."""
+    rows = rows_of_window(bins, window)
+    key = {(round(float(x) * 1e7), round(float(z) * 1e7)): k for k, (x, z) in enumerate(zip(rows["x"], rows["z"]))}
+    out = np.full(len(cont[col]), np.nan)
+    for k, (x, z) in enumerate(zip(cont["x"], cont["z"])):
+        j = key.get((round(float(x) * 1e7), round(float(z) * 1e7)))
+        if j is None:
+            continue
+        q_sim = rows[quantity][j]
+        if np.isfinite(q_sim) and q_sim > 0:
+            out[k] = cont[col][k] * rows["bridge_volume_mean"][j] / q_sim
+    return out
+
+
 def fig4(args):
     """Q_b vs x at several z: simulation (symbols) vs continuum (lines)."""
     bins = read_csv(args.bins)
@@ -151,6 +167,13 @@ def fig4(args):
     cont = read_csv(args.continuum) if args.continuum else None
     if cont is not None:
         require_columns(cont, ["x", "z", "q_end"], args.continuum)
+        if args.continuum_quantity != "bridge_volume_mean":
+            require_columns(bins, [args.continuum_quantity], args.bins)
+            cont = dict(cont)
+            cont["q_end"] = _to_bridge_volume(bins, w, args.continuum_quantity, cont, "q_end")
+            if "q0" in cont:
+                cont["q0"] = _to_bridge_volume(bins, select_window(bins, "first", args.bins),
+                                               args.continuum_quantity, cont, "q0")
     zs = np.unique(rows["z"])
     if cont is not None:
         zs = np.unique(cont["z"])
@@ -185,6 +208,8 @@ def fig4(args):
     ax.set_xlabel("x [mm]")
     ax.set_ylabel(ylabel)
     note = "symbols: simulation (window %d)" % w + ("; lines: continuum" if cont is not None else "")
+    if cont is not None and args.continuum_quantity != "bridge_volume_mean":
+        note += " of %s, shown as $Q_b$" % args.continuum_quantity.replace("_", " ")
     if args.initial and cont is not None:
         note += "; dotted: initial"
     if args.c_mm2 is not None:
@@ -373,6 +398,10 @@ def build_parser():
     f4.add_argument("--normalize", action="store_true", help="divide by the initial mean Q_b")
     f4.add_argument("--initial", action="store_true", help="also draw the initial Q (dotted)")
     f4.add_argument("--c-mm2", type=float, help="C to quote in the title [mm^2]")
+    f4.add_argument("--continuum-quantity", default="bridge_volume_mean",
+                    help="bins.csv column the continuum was solved for (bridge_volume_mean); any "
+                         "other (e.g. bridge_liquid_content) is drawn as Q_b = q * (Q_b / q) of the "
+                         "bin in the shown window (q_end) and in the first window (q0)")
 
     f2 = sub.add_parser("fig2b", help="slice through the cell with the bridge network")
     f2.add_argument("--bridges", nargs="+", required=True, metavar="DUMP")

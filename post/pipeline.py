@@ -5,9 +5,14 @@ Given a run folder with the atoms and bridges dumps and the LIGGGHTS log:
   1. bin_liquid   -> bins.csv, bins.png (N windows of equal snapshot count)
   2. shear_band   -> band.csv, band.png (last window)
   3. continuum    -> continuum.csv, continuum.json: C fitted so that the solution
-                     from the first window's Q_b, with |gamma_dot| averaged over the
-                     windows, matches the last window's Q_b after the time between
-                     the two windows' mean steps
+                     from the first window's field q, with |gamma_dot| averaged over
+                     the windows, matches the last window's q after the time between
+                     the two windows' mean steps. q = --fit-quantity: by default the
+                     bridge liquid per unit volume (bridge_liquid_content), the
+                     quantity the paper's discrete balance conserves (its Q^i; the
+                     drive B^i Q_b^i with B ~ |gamma_dot| n_b is |gamma_dot| q); Q_b
+                     itself falls everywhere while new contacts add bridges, which a
+                     conservative equation cannot follow
   4. figures      -> fig4.png (linear) or fig3.png (circular), fig2b.png
   5. summary      -> printed and summary.json:
        depletion   1 - <Q_b(x_c) / (Q_b(x_c - e W) + Q_b(x_c + e W))/2>_z over the
@@ -142,6 +147,9 @@ def timestep_from_log(path):
     return dt
 
 
+#: bins.csv columns the continuum equation can be fitted to (see --fit-quantity).
+FIT_QUANTITIES = ("bridge_liquid_content", "liquid_content", "bridge_volume_mean")
+
 # ------------------------------------------------------------- depletion ---
 
 def depletion(rows, zs, fits, geometry, z_min, edge_factor=2.0, column="bridge_volume_mean"):
@@ -228,6 +236,9 @@ def build_parser():
     p.add_argument("--edge-factor", type=float, default=2.0,
                    help="band edges at x_c +- factor * W (2)")
     p.add_argument("--C-range-mm2", default="1e-4:10", help="search range of C [mm^2]")
+    p.add_argument("--fit-quantity", choices=FIT_QUANTITIES, default="bridge_liquid_content",
+                   help="bins.csv column the continuum equation is fitted to: bridge liquid per "
+                        "volume (default, conserved), liquid per volume by grain centre, or Q_b")
     p.add_argument("--steps", type=int, default=400, help="time steps of each continuum solve")
     p.add_argument("--solver", help="liquid-continuum binary (default: $LIQUID_CONTINUUM, build*/)")
     p.add_argument("--python-solver", action="store_true", help="use the Python solver")
@@ -310,7 +321,8 @@ def run_pipeline(args):
         solver = None if args.python_solver else continuum.find_solver(args.solver)
         if solver:
             rep = continuum.run_solver(solver, [
-                "--input", bins_csv, "--fit", "--duration", repr(duration), "--z-min-mm", args.z_min_mm,
+                "--input", bins_csv, "--q-column", args.fit_quantity,
+                "--fit", "--duration", repr(duration), "--z-min-mm", args.z_min_mm,
                 "--C-range-mm2", args.C_range_mm2, "--steps", args.steps, "--output", cont_csv]
                 + (["--z-max-mm", args.z_max_mm] if args.z_max_mm is not None else []), cont_json)
             rep["solver"] = solver
@@ -318,7 +330,7 @@ def run_pipeline(args):
             notes.append("liquid-continuum not found (build it, or set LIQUID_CONTINUUM): "
                          "used the Python solver")
             prob = continuum.problem_from_table(
-                table, bins_csv, duration=duration, z_min=args.z_min_mm * 1e-3,
+                table, bins_csv, q_column=args.fit_quantity, duration=duration, z_min=args.z_min_mm * 1e-3,
                 z_max=args.z_max_mm * 1e-3 if args.z_max_mm is not None else math.inf)
             lo, hi = (float(v) for v in args.C_range_mm2.split(":"))
             C = continuum.fit_c(prob, (lo, hi), args.steps)
@@ -331,6 +343,7 @@ def run_pipeline(args):
             with open(cont_json, "w") as fh:
                 json.dump(rep, fh, indent=2)
         rep["duration"] = duration
+        rep["quantity"] = args.fit_quantity
         summary["continuum"] = rep
         summary["outputs"]["continuum"] = cont_csv
 
@@ -347,7 +360,8 @@ def run_pipeline(args):
         import figures
         if args.geometry == "linear":
             fa = ["fig4", "--bins", bins_csv, "--initial"] + (
-                ["--continuum", cont_csv, "--c-mm2", "%.4g" % summary["continuum"]["C_mm2"]]
+                ["--continuum", cont_csv, "--continuum-quantity", args.fit_quantity,
+                 "--c-mm2", "%.4g" % summary["continuum"]["C_mm2"]]
                 if summary["continuum"] else []) + ["--out", os.path.join(out, "fig4.png")]
             figures.run(fa)
             summary["outputs"]["fig4"] = os.path.join(out, "fig4.png")
@@ -393,8 +407,9 @@ def format_summary(s):
     c = s["continuum"]
     if c:
         rms = c.get("rms_residual")
-        lines.append("continuum fit: C = %.4g mm^2 (paper: 0.0675 mm^2), rms residual %s m^3, "
-                     "duration %.4g s [%s]" % (c["C_mm2"], "%.3g" % rms if rms is not None else "n/a",
+        lines.append("continuum fit of %s: C = %.4g mm^2 (paper: 0.0675 mm^2), rms residual %s, "
+                     "duration %.4g s [%s]" % (c.get("quantity", "?"), c["C_mm2"],
+                                               "%.3g" % rms if rms is not None else "n/a",
                                                c["duration"], os.path.basename(str(c.get("solver")))))
     cons = s["conservation"]
     if cons:

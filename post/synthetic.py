@@ -60,6 +60,11 @@ class LinearSpec:
     c_mm2: float = 0.0675
     z_min: float = 0.625e-3
     volume_noise: float = 0.0   # relative noise on bridge volumes
+    # bridges per bin in the second half of the snapshots (0: bridges_per_bin);
+    # more bridges share the same liquid, so Q_b falls everywhere while the
+    # bridge liquid per volume still follows the continuum equation (as in a
+    # sheared packing, where new contacts add bridges)
+    bridges_per_bin_late: int = 0
     seed: int = 1
 
     def width(self, z):
@@ -245,8 +250,11 @@ def make_linear_run(outdir, spec=None, per_file=True, gz=False, fix_id="liquid",
         ids = rng.permutation(n) + 1
         vy = v.ravel()[gflat]
         gpos = np.column_stack([gx, gy, gz_])
-        bx, bz, by, bflat = _random_in_bins(rng, grid, spec.bridges_per_bin, 0.0, spec.ly)
-        vol = q.ravel()[bflat]
+        per_bin = spec.bridges_per_bin
+        if spec.bridges_per_bin_late and 2 * step > spec.total_steps:
+            per_bin = spec.bridges_per_bin_late
+        bx, bz, by, bflat = _random_in_bins(rng, grid, per_bin, 0.0, spec.ly)
+        vol = q.ravel()[bflat] * spec.bridges_per_bin / per_bin
         if spec.volume_noise:
             vol = vol * (1 + spec.volume_noise * rng.standard_normal(len(vol)))
         rows_b, nn = _bridge_rows(rng, np.column_stack([bx, by, bz]), vol, gpos, ids, radius)

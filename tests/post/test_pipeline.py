@@ -11,6 +11,7 @@ import pipeline
 import shear_band
 import synthetic
 from conftest import run_script
+from postutil import read_csv
 
 
 def test_linear_pipeline_end_to_end(tmp_path, linear_run, solver_binary):
@@ -112,3 +113,26 @@ def test_pipeline_errors(tmp_path):
     (tmp_path / "empty").mkdir()
     p = run_script("pipeline.py", tmp_path / "empty", "--geometry", "linear")
     assert p.returncode == 1 and "no atoms" in p.stderr
+
+
+def test_fit_uses_the_conserved_bridge_liquid_when_bridges_multiply(tmp_path):
+    """In the second half of the run 3 bridges per bin share the liquid of 2: Q_b falls by a third
+    everywhere, the bridge liquid per volume still follows the continuum equation with
+    C = 0.0675 mm^2. The default fit (bridge_liquid_content) recovers C; a fit of Q_b cannot
+    follow a global fall with a conservative equation: its relative residual is many times larger."""
+    spec = synthetic.LinearSpec(seed=5, bridges_per_bin_late=3)
+    synthetic.make_linear_run(str(tmp_path / "run"), spec)
+    base = [str(tmp_path / "run"), "--geometry", "linear", "--python-solver", "--no-figures"]
+    s = pipeline.run_pipeline(pipeline.build_parser().parse_args(base + ["--out", str(tmp_path / "a")]))
+    assert s["continuum"]["quantity"] == "bridge_liquid_content"
+    assert s["continuum"]["C_mm2"] == pytest.approx(0.0675, rel=0.02)
+    table = read_csv(str(tmp_path / "a" / "bins.csv"))
+    w = table["window"].astype(int)
+    qb = table["bridge_volume_mean"]
+    assert np.nanmean(qb[w == w.max()]) / np.nanmean(qb[w == w.min()]) == pytest.approx(2 / 3, rel=0.02)
+    s_qb = pipeline.run_pipeline(pipeline.build_parser().parse_args(
+        base + ["--out", str(tmp_path / "b"), "--fit-quantity", "bridge_volume_mean"]))
+    bin_volume = spec.bin_a * spec.bin_z * spec.ly
+    rel_liquid = s["continuum"]["rms_residual"] / (spec.q0 * spec.bridges_per_bin / bin_volume)
+    rel_qb = s_qb["continuum"]["rms_residual"] / spec.q0
+    assert rel_qb > 5 * rel_liquid, (rel_qb, rel_liquid)
