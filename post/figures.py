@@ -13,6 +13,11 @@
       the bridges drawn as segments from their contact point to the centres of
       their two grains (markers if no atoms dump is given), line width and
       brightness following the bridge volume.
+  figures.py trend --geometry G --run LABEL=GLOB [--run ...] --band-mm LO:HI
+                   --outside-mm LO:HI[,LO:HI] --out trend.png
+      Depletion vs shear: per bridge snapshot, the liquid content (bridge liquid
+      per volume) in the band over that outside it, and the same ratio of the
+      bridge numbers (the contact number), for each run (e.g. M2 and M1).
 Axes are in mm, volumes in mm^3.
 """
 
@@ -24,8 +29,8 @@ import numpy as np
 
 import dumpio
 from bin_liquid import sector_span
-from postutil import (PostError, add_progress_options, read_csv, require_columns, rows_of_window,
-                      run_main, select_window, write_csv)
+from postutil import (PostError, add_progress_options, parse_range, read_csv, require_columns,
+                      rows_of_window, run_main, select_window, write_csv)
 
 
 def _pyplot():
@@ -207,7 +212,7 @@ def fig4(args):
                 ax.plot(cont["x"][mc][xo] * 1e3, cont["q0"][mc][xo] * scale, ":", lw=1, color=c)
     ax.set_xlabel("x [mm]")
     ax.set_ylabel(ylabel)
-    note = "symbols: simulation (window %d)" % w + ("; lines: continuum" if cont is not None else "")
+    note = "symbols: simulation (window %d)" % w + (";\nlines: continuum" if cont is not None else "")
     if cont is not None and args.continuum_quantity != "bridge_volume_mean":
         note += " of %s, shown as $Q_b$" % args.continuum_quantity.replace("_", " ")
     if args.initial and cont is not None:
@@ -218,6 +223,96 @@ def fig4(args):
     ax.legend(fontsize=8, ncol=2)
     fig.savefig(args.out, dpi=args.dpi)
     plt.close(fig)
+
+
+# ----------------------------------------------------------------- trend ---
+
+def _region_mask(a, ranges):
+    m = np.zeros(len(a), dtype=bool)
+    for lo, hi in ranges:
+        m |= (a >= lo) & (a < hi)
+    return m
+
+
+def _parse_ranges(text, name):
+    ranges = []
+    for part in text.split(","):
+        lo, hi = parse_range(part, 1e-3, name)
+        if lo is None or hi is None or not hi > lo:
+            raise PostError("%s %r: expected LO:HI with LO < HI [mm]" % (name, part))
+        ranges.append((lo, hi))
+    return ranges
+
+
+def band_ratios(snapshot, geometry, band, outside, z_min, axis=(0.0, 0.0)):
+    """(liquid ratio, bridge-number ratio) of one bridge snapshot: bridge liquid per unit
+    a-length in the band ranges over that outside them (contact points with z > z_min;
+    a = x or r, per unit a-length weighted by r for the circular cell), and the same
+    for the number of bridges. Both are 1 for a uniform cell."""
+    c = snapshot.columns
+    a = c["x"] if geometry == "linear" else np.hypot(c["x"] - axis[0], c["y"] - axis[1])
+    up = c["z"] > z_min
+
+    def measure(ranges):
+        if geometry == "linear":
+            return sum(hi - lo for lo, hi in ranges)
+        return sum(0.5 * (hi * hi - lo * lo) for lo, hi in ranges)
+
+    mb, mo = up & _region_mask(a, band), up & _region_mask(a, outside)
+    if not mb.any() or not mo.any():
+        return math.nan, math.nan
+    lb, lo_ = c["volume"][mb].sum() / measure(band), c["volume"][mo].sum() / measure(outside)
+    nb, no = mb.sum() / measure(band), mo.sum() / measure(outside)
+    return float(lb / lo_) if lo_ > 0 else math.nan, float(nb / no)
+
+
+def trend(args):
+    """Band-to-outside ratios of liquid content and bridge number vs shear, per run."""
+    band = _parse_ranges(args.band_mm, "--band-mm")
+    outside = _parse_ranges(args.outside_mm, "--outside-mm")
+    axis = tuple(float(v) * 1e-3 for v in args.axis_mm.split(","))
+    mapping = dumpio.parse_bridge_columns(args.bridge_columns)
+    runs = []
+    for spec in args.run:
+        if "=" not in spec:
+            raise PostError("--run %r: expected LABEL=GLOB" % spec)
+        label, pattern = spec.split("=", 1)
+        runs.append((label, pattern))
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
+    table = {"run": [], "step": [], "shear": [], "liquid_ratio": [], "bridge_ratio": []}
+    for k, (label, pattern) in enumerate(runs):
+        rows = []
+        for snap in dumpio.read_bridges([pattern], mapping, progress=args.progress):
+            lr, br = band_ratios(snap, args.geometry, band, outside, args.z_min_mm * 1e-3, axis)
+            rows.append((snap.timestep, lr, br))
+        if not rows:
+            raise PostError("--run %s: no bridge snapshot in %s" % (label, pattern))
+        rows.sort()
+        steps = np.array([r[0] for r in rows], dtype=float)
+        shear = (steps - steps[0]) * args.shear_per_step
+        lr = np.array([r[1] for r in rows])
+        br = np.array([r[2] for r in rows])
+        color = "C%d" % (3 if k == 0 else k - 1)
+        ax.plot(shear, lr, "o-", ms=3, lw=1.4, color=color, label="%s: liquid content" % label)
+        ax.plot(shear, br, "--", lw=1.2, color=color, label="%s: bridge number" % label)
+        for j in range(len(rows)):
+            table["run"].append(k)
+            table["step"].append(steps[j])
+            table["shear"].append(shear[j])
+            table["liquid_ratio"].append(lr[j])
+            table["bridge_ratio"].append(br[j])
+    ax.axhline(1.0, color="0.6", lw=0.8)
+    ax.set_xlabel(args.shear_label)
+    ax.set_ylabel("band / outside")
+    ax.set_title("band %s mm vs %s mm, bridges above z = %.1f mm"
+                 % (args.band_mm, args.outside_mm, args.z_min_mm), fontsize=9)
+    ax.legend(fontsize=8)
+    fig.savefig(args.out, dpi=args.dpi)
+    plt.close(fig)
+    if args.csv:
+        write_csv(args.csv, {k: np.array(v, dtype=float) for k, v in table.items()})
+    return table
 
 
 # --------------------------------------------------------------- Fig. 2b ---
@@ -369,7 +464,7 @@ def build_parser():
         description="Figures of the paper's kind (PNG): fig3 (circular cell, liquid content vs "
                     "distance from the outer wall, M2 vs M1), fig4 (linear cell, Q_b vs x at "
                     "several z, simulation vs continuum), fig2b (slice with the bridge network).")
-    sub = p.add_subparsers(dest="figure", required=True, metavar="{fig3,fig4,fig2b}")
+    sub = p.add_subparsers(dest="figure", required=True, metavar="{fig3,fig4,fig2b,trend}")
 
     f3 = sub.add_parser("fig3", help="liquid content vs distance from the outer wall (circular)")
     f3.add_argument("--m2", action="append", nargs="+", default=[], metavar="GLOB",
@@ -419,7 +514,21 @@ def build_parser():
     f2.add_argument("--max-segment-mm", type=float, default=2.5,
                     help="longer projected segments are drawn as markers (periodic images) [mm]")
 
-    for sp_ in (f3, f4, f2):
+    ft = sub.add_parser("trend", help="band/outside ratios of liquid and bridge number vs shear")
+    ft.add_argument("--geometry", choices=("linear", "circular"), required=True)
+    ft.add_argument("--run", action="append", required=True, metavar="LABEL=GLOB",
+                    help="one run's bridge dumps (repeat: e.g. M2=... M1=...)")
+    ft.add_argument("--band-mm", required=True, metavar="LO:HI", help="x or r range(s) of the band [mm]")
+    ft.add_argument("--outside-mm", required=True, metavar="LO:HI[,LO:HI]",
+                    help="x or r range(s) outside the band [mm]")
+    ft.add_argument("--z-min-mm", type=float, default=3.4, help="bridges above this z [mm] (3.4)")
+    ft.add_argument("--axis-mm", default="0,0", help="circular: axis position X,Y [mm]")
+    ft.add_argument("--shear-per-step", type=float, default=1.0,
+                    help="shear per timestep for the x axis, e.g. dt/period (turns) or dt*V (m) (1: steps)")
+    ft.add_argument("--shear-label", default="timesteps since the first snapshot", help="x axis label")
+    ft.add_argument("--csv", help="also write the ratios as CSV")
+
+    for sp_ in (f3, f4, f2, ft):
         sp_.add_argument("--out", required=True, help="output PNG")
         sp_.add_argument("--dpi", type=int, default=150)
         if sp_ is not f4:
@@ -437,6 +546,8 @@ def run(argv=None):
         fig3(args)
     elif args.figure == "fig4":
         fig4(args)
+    elif args.figure == "trend":
+        trend(args)
     else:
         fig2b(args)
     return args

@@ -97,3 +97,41 @@ def test_fig2b_circular_slice(tmp_path):
     r = figures.fig2b(args)
     assert r["bridges"] > 50 and r["segments"] > r["bridges"]
     assert os.path.getsize(str(tmp_path / "c.png")) > 20000
+
+
+def test_trend_ratios_follow_the_dip_and_the_bridge_number(tmp_path):
+    """A run with a 50 % dip at R_c (M2) and a uniform one (M1): the band/outside liquid ratio
+    over the bridge-number ratio is the area-weighted dip of the generator in the band (M2,
+    0.02) and exactly 1 (M1, equal volumes); the bridge-number ratio is 1 within counting noise;
+    the x axis is the shear per step times the steps."""
+    spec = synthetic.CircularSpec(n_snapshots=3, bridges_per_bin=12)
+    m2 = synthetic.make_circular_run(str(tmp_path / "m2"), spec, depletion=0.5)
+    m1 = synthetic.make_circular_run(str(tmp_path / "m1"), spec, depletion=0.0)
+    out, csv = tmp_path / "trend.png", tmp_path / "trend.csv"
+    p = run_script("figures.py", "trend", "--geometry", "circular", "--run", "M2=" + m2["bridges"],
+                   "--run", "M1=" + m1["bridges"], "--band-mm", "147:153", "--outside-mm", "100:130,170:180",
+                   "--z-min-mm", "0", "--shear-per-step", 1e-4 / 600, "--shear-label", "turns",
+                   "--out", out, "--csv", csv)
+    assert p.returncode == 0, p.stderr
+    assert out.stat().st_size > 20000
+    t = read_csv(str(csv))
+    rr = np.linspace(0.147, 0.153, 2001)
+    expected = 1 - 0.5 * np.sum(rr * np.exp(-((rr - spec.r_c) / spec.dip_width) ** 2)) / np.sum(rr)
+    m2_rows, m1_rows = t["run"] == 0, t["run"] == 1
+    assert m2_rows.sum() == m1_rows.sum() == 3
+    assert t["liquid_ratio"][m2_rows] / t["bridge_ratio"][m2_rows] == pytest.approx(
+        np.full(3, expected), abs=0.02)
+    assert t["liquid_ratio"][m1_rows] == pytest.approx(t["bridge_ratio"][m1_rows], rel=1e-12)
+    assert t["bridge_ratio"] == pytest.approx(np.ones(6), abs=0.15)
+    assert t["shear"][m2_rows][-1] == pytest.approx(spec.total_steps * 1e-4 / 600)
+
+
+def test_trend_rejects_bad_ranges(tmp_path):
+    m1 = synthetic.make_circular_run(str(tmp_path / "m1"), synthetic.CircularSpec(n_snapshots=1), depletion=0.0)
+    for band in ("153:147", "150", "a:b"):
+        p = run_script("figures.py", "trend", "--geometry", "circular", "--run", "M1=" + m1["bridges"],
+                       "--band-mm", band, "--outside-mm", "100:130", "--out", tmp_path / "t.png")
+        assert p.returncode != 0 and "--band-mm" in p.stderr and "Traceback" not in p.stderr, p.stderr
+    p = run_script("figures.py", "trend", "--geometry", "circular", "--run", m1["bridges"],
+                   "--band-mm", "147:153", "--outside-mm", "100:130", "--out", tmp_path / "t.png")
+    assert p.returncode != 0 and "LABEL=GLOB" in p.stderr, p.stderr
