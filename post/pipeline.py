@@ -186,6 +186,28 @@ def depletion(rows, zs, fits, geometry, z_min, edge_factor=2.0, column="bridge_v
 
 # -------------------------------------------------------------- pipeline ---
 
+def _solve_at(args, table, bins_csv, solver, duration, c_mm2, out):
+    """The continuum solution at a given C (no fit): its report, with the output CSV."""
+    path = os.path.join(out, "continuum_C%g.csv" % c_mm2)
+    if solver:
+        rep = continuum.run_solver(solver, [
+            "--input", bins_csv, "--q-column", args.fit_quantity, "--C-mm2", c_mm2,
+            "--duration", repr(duration), "--z-min-mm", args.z_min_mm, "--steps", args.steps,
+            "--target-window", "last", "--output", path]
+            + (["--z-max-mm", args.z_max_mm] if args.z_max_mm is not None else []),
+            os.path.join(out, "continuum_C%g.json" % c_mm2))
+    else:
+        prob = continuum.problem_from_table(
+            table, bins_csv, q_column=args.fit_quantity, duration=duration, z_min=args.z_min_mm * 1e-3,
+            z_max=args.z_max_mm * 1e-3 if args.z_max_mm is not None else math.inf)
+        q = continuum.solve(prob, c_mm2 * continuum.MM2, args.steps)
+        continuum.write_solution(path, prob, q)
+        res, n = continuum.residual(prob, q)
+        rep = {"C_mm2": c_mm2, "rms_residual": math.sqrt(res / n) if n else None}
+    rep["output"] = path
+    return rep
+
+
 def _find_dumps(run_dir, explicit, stem):
     if explicit:
         return explicit
@@ -236,6 +258,8 @@ def build_parser():
     p.add_argument("--edge-factor", type=float, default=2.0,
                    help="band edges at x_c +- factor * W (2)")
     p.add_argument("--C-range-mm2", default="1e-4:10", help="search range of C [mm^2]")
+    p.add_argument("--compare-c-mm2", type=float, default=0.0675,
+                   help="also solve at this C and draw fig4_C<C>.png (paper: 0.0675; negative: skip)")
     p.add_argument("--fit-quantity", choices=FIT_QUANTITIES, default="bridge_liquid_content",
                    help="bins.csv column the continuum equation is fitted to: bridge liquid per "
                         "volume (default, conserved), liquid per volume by grain centre, or Q_b")
@@ -346,6 +370,10 @@ def run_pipeline(args):
         rep["quantity"] = args.fit_quantity
         summary["continuum"] = rep
         summary["outputs"]["continuum"] = cont_csv
+        if args.compare_c_mm2 is not None and args.compare_c_mm2 >= 0:
+            summary["continuum_compare"] = _solve_at(args, table, bins_csv, solver, duration,
+                                                     args.compare_c_mm2, out)
+            summary["outputs"]["continuum_compare"] = summary["continuum_compare"]["output"]
 
     # 5. conservation from the log
     summary["conservation"] = None
@@ -365,6 +393,13 @@ def run_pipeline(args):
                 if summary["continuum"] else []) + ["--out", os.path.join(out, "fig4.png")]
             figures.run(fa)
             summary["outputs"]["fig4"] = os.path.join(out, "fig4.png")
+            cmp_ = summary.get("continuum_compare")
+            if cmp_:
+                png = os.path.join(out, "fig4_C%g.png" % cmp_["C_mm2"])
+                figures.run(["fig4", "--bins", bins_csv, "--initial", "--continuum", cmp_["output"],
+                             "--continuum-quantity", args.fit_quantity, "--c-mm2", "%g" % cmp_["C_mm2"],
+                             "--out", png])
+                summary["outputs"]["fig4_compare"] = png
         else:
             fa = ["fig3", "--label-m2", "this run", "--m2"] + list(bridges) + \
                 ["--out", os.path.join(out, "fig3.png"), "--csv", os.path.join(out, "fig3.csv")]
@@ -411,6 +446,10 @@ def format_summary(s):
                      "duration %.4g s [%s]" % (c.get("quantity", "?"), c["C_mm2"],
                                                "%.3g" % rms if rms is not None else "n/a",
                                                c["duration"], os.path.basename(str(c.get("solver")))))
+    cc = s.get("continuum_compare")
+    if c and cc and cc.get("rms_residual") is not None and c.get("rms_residual"):
+        lines.append("continuum at C = %g mm^2: rms residual %.3g (%.2f x the fitted C's)"
+                     % (cc["C_mm2"], cc["rms_residual"], cc["rms_residual"] / c["rms_residual"]))
     cons = s["conservation"]
     if cons:
         lines.append("liquid conservation (log, f_%s): max |f[7]| = %.3g, final f[7] = %.3g, "

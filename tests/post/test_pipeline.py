@@ -37,6 +37,14 @@ def test_linear_pipeline_end_to_end(tmp_path, linear_run, solver_binary):
                  "fig4.png", "fig2b.png"):
         assert (out / name).stat().st_size > 100, name
     assert "C = 0.06" in p.stdout and "depletion" in p.stdout and "f_liquid" in p.stdout
+    # the solution at the paper's C (the data's C) matches the data to round-off, far better
+    # than no transport at all
+    cmp_ = s["continuum_compare"]
+    assert cmp_["C_mm2"] == pytest.approx(0.0675)
+    assert cmp_["relative_rms_residual"] < 1e-6
+    assert cmp_["rms_residual"] < 1e-4 * cmp_["rms_residual_no_transport"]
+    assert (out / "fig4_C0.0675.png").stat().st_size > 100
+    assert "continuum at C = 0.0675 mm^2" in p.stdout
 
 
 def test_pipeline_python_solver_other_fix_id_single_gz_file(tmp_path):
