@@ -36,6 +36,7 @@ import numpy as np
 
 import bin_liquid
 import continuum
+import dumpio
 import shear_band
 from postutil import PostError, add_progress_options, rows_of_window, run_main, write_csv
 
@@ -208,6 +209,18 @@ def _solve_at(args, table, bins_csv, solver, duration, c_mm2, out):
     return rep
 
 
+def initial_snapshot_windows(steps, n):
+    """Windows as a --windows string: the first snapshot alone (the initial state, t = 0),
+    then the other snapshots in n - 1 windows of equal count."""
+    steps = sorted(set(steps))
+    if n < 2:
+        raise PostError("--initial-snapshot needs --n-windows of at least 2")
+    rest = bin_liquid.equal_count_windows(steps[1:], n - 1) if len(steps) > 1 else []
+    if len(rest) < n - 1:
+        raise PostError("%d snapshot(s) cannot make %d windows" % (len(steps), n))
+    return ",".join("%d:%d" % w for w in [(steps[0], steps[0])] + rest)
+
+
 def _find_dumps(run_dir, explicit, stem):
     if explicit:
         return explicit
@@ -250,6 +263,9 @@ def build_parser():
     p.add_argument("--sector-angle", default="auto", help="circular: sector angle [rad] or auto")
     p.add_argument("--n-windows", type=int, default=4, help="windows of equal snapshot count (4)")
     p.add_argument("--windows", help="explicit windows A:B,C:D (first = initial, last = final)")
+    p.add_argument("--initial-snapshot", action="store_true",
+                   help="first window = the first snapshot alone (the state at t = 0, as the paper's "
+                        "initial condition), the others split into N-1 windows")
     p.add_argument("--dt", type=float, help="timestep size [s] (default: from the log)")
     p.add_argument("--z-min-mm", type=float, default=0.625, help="continuum domain z > this [mm] (0.625)")
     p.add_argument("--z-max-mm", type=float, help="continuum domain z < this [mm] (default: all bins with data)")
@@ -292,11 +308,14 @@ def run_pipeline(args):
     summary["dt"] = dt
 
     # 1. binning
+    windows = args.windows
+    if args.initial_snapshot and not windows:
+        windows = initial_snapshot_windows(dumpio.list_timesteps(atoms), args.n_windows)
     ns = argparse.Namespace(
         geometry=args.geometry, bin_width_mm=args.bin_width_mm, bin_height_mm=args.bin_height_mm,
         a_range_mm=args.a_range_mm, z_range_mm=args.z_range_mm, depth_mm=None,
         sector_angle=args.sector_angle, axis_mm="0,0", from_step=None, to_step=None,
-        windows=args.windows, n_windows=None if args.windows else args.n_windows,
+        windows=windows, n_windows=None if windows else args.n_windows,
         liquid_column=None, bridge_columns=args.bridge_columns, progress=args.progress)
     settings = bin_liquid.settings_from_args(ns)
     grid, results = bin_liquid.bin_run(settings, atoms, bridges)

@@ -45,7 +45,8 @@ post_linear() {
   local run="$OUT/linear_m2" dt
   dt=$(timestep_of "$run/log.liggghts")
   "$PY" "$REPO_ROOT/post/pipeline.py" "$run" --geometry linear --dt "$dt" \
-    --log "$run/liquid.log" --z-range-mm 0:19 --solver "$BUILD_DIR/liquid-continuum" \
+    --log "$run/liquid.log" --z-range-mm 0:19 --bin-height-mm 2 --initial-snapshot \
+    --solver "$BUILD_DIR/liquid-continuum" \
     | tee "$run/summary.txt"
   "$PY" "$REPO_ROOT/post/figures.py" trend --geometry linear --run "M2=$run/bridges.*.dump" \
     --band-mm 20:30 --outside-mm 0:10,40:50 --z-min-mm 3.4 \
@@ -65,7 +66,7 @@ post_circular() {
     --shear-per-step "$(awk -v dt="$dt" -v T="$CIRC_PERIOD" 'BEGIN {print dt/T}')" --shear-label turns \
     --out "$OUT/trend.png" --csv "$OUT/trend.csv"
   "$PY" "$REPO_ROOT/post/pipeline.py" "$m2" --geometry circular --sector-angle 6.283185307 \
-    --dt "$dt" --log "$m2/liquid.log" --a-range-mm 10:32 --z-range-mm 0:6 --bin-width-mm 1 \
+    --dt "$dt" --log "$m2/liquid.log" --a-range-mm 10:32 --z-range-mm 0:6 --bin-width-mm 1 --initial-snapshot \
     --solver "$BUILD_DIR/liquid-continuum" | tee "$m2/summary.txt"
 }
 

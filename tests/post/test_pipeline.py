@@ -144,3 +144,19 @@ def test_fit_uses_the_conserved_bridge_liquid_when_bridges_multiply(tmp_path):
     rel_liquid = s["continuum"]["rms_residual"] / (spec.q0 * spec.bridges_per_bin / bin_volume)
     rel_qb = s_qb["continuum"]["rms_residual"] / spec.q0
     assert rel_qb > 5 * rel_liquid, (rel_qb, rel_liquid)
+
+
+def test_initial_snapshot_window(tmp_path, linear_run):
+    """--initial-snapshot: the first window is the first snapshot alone (t = 0), the other 11
+    snapshots make 3 windows; C is still the generator's."""
+    run_dir = os.path.dirname(linear_run["atoms"])
+    args = pipeline.build_parser().parse_args([run_dir, "--geometry", "linear", "--python-solver", "--no-figures",
+                                               "--initial-snapshot", "--out", str(tmp_path / "post")])
+    s = pipeline.run_pipeline(args)
+    w = s["windows"]
+    assert [x["snapshots"] for x in w] == [1, 4, 4, 3]
+    assert w[0]["steps"] == [linear_run["steps"][0]] * 2
+    assert s["continuum"]["C_mm2"] == pytest.approx(0.0675, rel=0.02)
+    assert pipeline.initial_snapshot_windows([0, 10, 20, 30, 40], 3) == "0:0,10:20,30:40"
+    with pytest.raises(pipeline.PostError):
+        pipeline.initial_snapshot_windows([0, 10], 3)
