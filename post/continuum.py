@@ -211,6 +211,23 @@ def fit_c(problem, c_range_mm2=(1e-4, 10.0), steps=400, scheme="cn"):
     return 10.0 ** x
 
 
+def fit_c_multi(problems, c_range_mm2=(1e-4, 10.0), steps=400, scheme="cn"):
+    """Least-squares C [m^2] against several targets at once: the sum over ``problems`` (the
+    same initial state, each with its own duration and target, e.g. every window of a run)."""
+    lo, hi = (math.log10(c * MM2) for c in c_range_mm2)
+
+    def f(x):
+        return sum(residual(p, solve(p, 10.0 ** x, steps, scheme))[0] for p in problems)
+
+    xs = np.linspace(lo, hi, 17)
+    fs = [f(x) for x in xs]
+    k = int(np.argmin(fs))
+    a, b = xs[max(k - 1, 0)], xs[min(k + 1, len(xs) - 1)]
+    r = minimize_scalar(f, bounds=(a, b), method="bounded", options={"xatol": 1e-4})
+    x = r.x if r.fun <= fs[k] else xs[k]
+    return 10.0 ** x
+
+
 def _grid_axis(values, lo=None, hi=None, name="x"):
     c = np.unique(values[np.isfinite(values)])
     if len(c) > 1:

@@ -187,6 +187,28 @@ def depletion(rows, zs, fits, geometry, z_min, edge_factor=2.0, column="bridge_v
 
 # -------------------------------------------------------------- pipeline ---
 
+def _fit_all_windows(args, table, bins_csv, results, dt):
+    """C fitted to every window after the first at once (Python solver): each window's
+    q against the solution at its mean step. Returns (C [m^2], per-window list)."""
+    t0 = np.mean(results[0].steps)
+    problems = []
+    for r in results[1:]:
+        problems.append(continuum.problem_from_table(
+            table, bins_csv, q_column=args.fit_quantity, target_window=str(int(r.index)),
+            duration=(np.mean(r.steps) - t0) * dt, z_min=args.z_min_mm * 1e-3,
+            z_max=args.z_max_mm * 1e-3 if args.z_max_mm is not None else math.inf))
+    lo, hi = (float(v) for v in args.C_range_mm2.split(":"))
+    C = continuum.fit_c_multi(problems, (lo, hi), args.steps)
+    per_window = []
+    for r, prob in zip(results[1:], problems):
+        res, n = continuum.residual(prob, continuum.solve(prob, C, args.steps))
+        res0, _ = continuum.residual(prob, prob.q0)
+        per_window.append({"window": int(r.index), "duration": prob.duration,
+                           "rms_residual": math.sqrt(res / n) if n else None,
+                           "rms_residual_no_transport": math.sqrt(res0 / n) if n else None})
+    return C, per_window
+
+
 def _solve_at(args, table, bins_csv, solver, duration, c_mm2, out):
     """The continuum solution at a given C (no fit): its report, with the output CSV."""
     path = os.path.join(out, "continuum_C%g.csv" % c_mm2)
@@ -274,6 +296,9 @@ def build_parser():
     p.add_argument("--edge-factor", type=float, default=2.0,
                    help="band edges at x_c +- factor * W (2)")
     p.add_argument("--C-range-mm2", default="1e-4:10", help="search range of C [mm^2]")
+    p.add_argument("--fit-all-windows", action="store_true",
+                   help="fit C to every window after the first at once (each at its own time), "
+                        "not only to the last: less noise on long runs (Python solver for the fit)")
     p.add_argument("--compare-c-mm2", type=float, default=0.0675,
                    help="also solve at this C and draw fig4_C<C>.png (paper: 0.0675; negative: skip)")
     p.add_argument("--fit-quantity", choices=FIT_QUANTITIES, default="bridge_liquid_content",
@@ -362,7 +387,17 @@ def run_pipeline(args):
     else:
         duration = (np.mean(results[-1].steps) - np.mean(results[0].steps)) * dt
         solver = None if args.python_solver else continuum.find_solver(args.solver)
-        if solver:
+        c_all = None
+        if args.fit_all_windows:
+            c_all, per_window = _fit_all_windows(args, table, bins_csv, results, dt)
+        if solver and c_all is not None:
+            rep = continuum.run_solver(solver, [
+                "--input", bins_csv, "--q-column", args.fit_quantity, "--C-mm2", repr(c_all / continuum.MM2),
+                "--target-window", "last", "--duration", repr(duration), "--z-min-mm", args.z_min_mm,
+                "--steps", args.steps, "--output", cont_csv]
+                + (["--z-max-mm", args.z_max_mm] if args.z_max_mm is not None else []), cont_json)
+            rep["solver"] = solver
+        elif solver:
             rep = continuum.run_solver(solver, [
                 "--input", bins_csv, "--q-column", args.fit_quantity,
                 "--fit", "--duration", repr(duration), "--z-min-mm", args.z_min_mm,
@@ -376,7 +411,7 @@ def run_pipeline(args):
                 table, bins_csv, q_column=args.fit_quantity, duration=duration, z_min=args.z_min_mm * 1e-3,
                 z_max=args.z_max_mm * 1e-3 if args.z_max_mm is not None else math.inf)
             lo, hi = (float(v) for v in args.C_range_mm2.split(":"))
-            C = continuum.fit_c(prob, (lo, hi), args.steps)
+            C = c_all if c_all is not None else continuum.fit_c(prob, (lo, hi), args.steps)
             q = continuum.solve(prob, C, args.steps)
             continuum.write_solution(cont_csv, prob, q)
             res, n = continuum.residual(prob, q)
@@ -387,6 +422,9 @@ def run_pipeline(args):
                 json.dump(rep, fh, indent=2)
         rep["duration"] = duration
         rep["quantity"] = args.fit_quantity
+        rep["fit"] = "all windows" if c_all is not None else "last window"
+        if c_all is not None:
+            rep["per_window"] = per_window
         summary["continuum"] = rep
         summary["outputs"]["continuum"] = cont_csv
         if args.compare_c_mm2 is not None and args.compare_c_mm2 >= 0:

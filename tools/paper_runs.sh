@@ -46,6 +46,7 @@ post_linear() {
   dt=$(timestep_of "$run/log.liggghts")
   "$PY" "$REPO_ROOT/post/pipeline.py" "$run" --geometry linear --dt "$dt" \
     --log "$run/liquid.log" --z-range-mm 0:19 --bin-height-mm 2 --initial-snapshot \
+    --fit-all-windows --n-windows 5 \
     --solver "$BUILD_DIR/liquid-continuum" \
     | tee "$run/summary.txt"
   "$PY" "$REPO_ROOT/post/figures.py" trend --geometry linear --run "M2=$run/bridges.*.dump" \

@@ -160,3 +160,19 @@ def test_initial_snapshot_window(tmp_path, linear_run):
     assert pipeline.initial_snapshot_windows([0, 10, 20, 30, 40], 3) == "0:0,10:20,30:40"
     with pytest.raises(pipeline.PostError):
         pipeline.initial_snapshot_windows([0, 10], 3)
+
+
+def test_fit_all_windows(tmp_path, linear_run, solver_binary):
+    """--fit-all-windows: C fitted to the 3 later windows at once is the generator's (2 %); each
+    window's residual is far below its no-transport residual; the C++ solver draws the lines."""
+    run_dir = os.path.dirname(linear_run["atoms"])
+    out = tmp_path / "post"
+    p = run_script("pipeline.py", run_dir, "--geometry", "linear", "--fit-all-windows", "--initial-snapshot",
+                   "--no-figures", "--out", out, "--solver", solver_binary)
+    assert p.returncode == 0, p.stderr
+    c = json.loads((out / "summary.json").read_text())["continuum"]
+    assert c["fit"] == "all windows" and c["solver"] == solver_binary
+    assert c["C_mm2"] == pytest.approx(0.0675, rel=0.02)
+    assert [w["window"] for w in c["per_window"]] == [1, 2, 3]
+    for w in c["per_window"]:
+        assert w["rms_residual"] < 0.05 * w["rms_residual_no_transport"]
