@@ -197,23 +197,13 @@ def residual(problem, q):
 
 def fit_c(problem, c_range_mm2=(1e-4, 10.0), steps=400, scheme="cn"):
     """Least-squares C [m^2] against problem.target (log-grid scan + bounded Brent)."""
-    lo, hi = (math.log10(c * MM2) for c in c_range_mm2)
-
-    def f(x):
-        return residual(problem, solve(problem, 10.0 ** x, steps, scheme))[0]
-
-    xs = np.linspace(lo, hi, 17)
-    fs = [f(x) for x in xs]
-    k = int(np.argmin(fs))
-    a, b = xs[max(k - 1, 0)], xs[min(k + 1, len(xs) - 1)]
-    r = minimize_scalar(f, bounds=(a, b), method="bounded", options={"xatol": 1e-6})
-    x = r.x if r.fun <= fs[k] else xs[k]
-    return 10.0 ** x
+    return fit_c_multi([problem], c_range_mm2, steps, scheme, xatol=1e-6)
 
 
-def fit_c_multi(problems, c_range_mm2=(1e-4, 10.0), steps=400, scheme="cn"):
+def fit_c_multi(problems, c_range_mm2=(1e-4, 10.0), steps=400, scheme="cn", xatol=1e-4):
     """Least-squares C [m^2] against several targets at once: the sum over ``problems`` (the
-    same initial state, each with its own duration and target, e.g. every window of a run)."""
+    same initial state, each with its own duration and target, e.g. every window of a run).
+    A 17-point scan in log C, then a bounded Brent search around the best point."""
     lo, hi = (math.log10(c * MM2) for c in c_range_mm2)
 
     def f(x):
@@ -223,7 +213,7 @@ def fit_c_multi(problems, c_range_mm2=(1e-4, 10.0), steps=400, scheme="cn"):
     fs = [f(x) for x in xs]
     k = int(np.argmin(fs))
     a, b = xs[max(k - 1, 0)], xs[min(k + 1, len(xs) - 1)]
-    r = minimize_scalar(f, bounds=(a, b), method="bounded", options={"xatol": 1e-4})
+    r = minimize_scalar(f, bounds=(a, b), method="bounded", options={"xatol": xatol})
     x = r.x if r.fun <= fs[k] else xs[k]
     return 10.0 ** x
 
