@@ -63,7 +63,7 @@ post_circular() {
     --last 5 --out "$OUT/fig3.png" --csv "$OUT/fig3.csv"
   "$PY" "$REPO_ROOT/post/figures.py" trend --geometry circular \
     --run "M2=$m2/bridges.*.dump" --run "M1=$m1/bridges.*.dump" \
-    --band-mm 18.5:21.5 --outside-mm 12:15,25:30 --z-min-mm 1 \
+    --band-mm 17:20 --outside-mm 11.5:13,24:29 --z-min-mm 1 \
     --shear-per-step "$(awk -v dt="$dt" -v T="$CIRC_PERIOD" 'BEGIN {print dt/T}')" --shear-label turns \
     --out "$OUT/trend.png" --csv "$OUT/trend.csv"
   "$PY" "$REPO_ROOT/post/pipeline.py" "$m2" --geometry circular --sector-angle 6.283185307 \
