@@ -20,6 +20,6 @@ log "shearing the linear split-bottom cell by $DISP m on 2 MPI ranks in $OUT"
    -var python "$PY" -log "$OUT/log.liggghts" -echo log > "$OUT/screen.txt")
 DT=$(awk '/^timestep/ {dt=$2} END {print dt}' "$OUT/log.liggghts")
 log "post-processing (timestep $DT s)"
-"$PY" "$REPO_ROOT/post/pipeline.py" "$OUT" --geometry linear --dt "$DT" \
+"$PY" "$REPO_ROOT/post/pipeline.py" "$OUT" --geometry linear --dt "$DT" --initial-snapshot --fit-all-windows \
   --solver "$BUILD_DIR/liquid-continuum" | tee "$OUT/summary.txt"
 log "done: figures, CSV and summary in $OUT/post and $OUT/summary.txt"

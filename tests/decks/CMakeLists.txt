@@ -49,11 +49,18 @@ add_test(NAME deck_split_bottom_linear_continue
           --var speed 0.1 --var disp 0.0015 --var ndumps 4 --var nvtk 2 --var nthermo 20
           --var nrestart 2 --min-thermo 2)
 
+# The demo's post-processing (post/pipeline.py with tools/demo.sh's options)
+# on the first test's real run folder: band, fitted C, conservation, figures.
+add_test(NAME deck_pipeline_linear
+  COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_pipeline.py
+          --run ${CMAKE_CURRENT_BINARY_DIR}/split_bottom_linear --geometry linear
+          --solver $<TARGET_FILE:liquid-continuum>)
+
 # (a fixture: `ctest -R suction` runs the first test too)
 set_tests_properties(deck_split_bottom_linear PROPERTIES
   FIXTURES_SETUP deck_linear_packing)
 set_tests_properties(deck_split_bottom_linear_suction deck_split_bottom_linear_continue
-  PROPERTIES FIXTURES_REQUIRED deck_linear_packing)
+  deck_pipeline_linear PROPERTIES FIXTURES_REQUIRED deck_linear_packing)
 
 # Circular cell: the full ring scaled by 0.15 (radii 15, 22.5, 27 mm), 5 mm
 # filling (about 1800 grains); a fast rotation (1 s per turn) for 420 steps,
@@ -68,7 +75,7 @@ add_test(NAME deck_split_bottom_circular
           --var period 1 --var turns 0.01 --var ndumps 4 --var nvtk 2 --var nthermo 20)
 
 set_tests_properties(deck_split_bottom_linear deck_split_bottom_linear_suction
-                     deck_split_bottom_linear_continue deck_split_bottom_circular PROPERTIES
+                     deck_split_bottom_linear_continue deck_split_bottom_circular deck_pipeline_linear PROPERTIES
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 600
   LABELS "decks")

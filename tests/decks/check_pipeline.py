@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""The demo's post-processing on a real (tiny) deck run: post/pipeline.py on the folder
+the deck test wrote, as tools/demo.sh calls it, must finish and report a shear band,
+a fitted C and the liquid conservation of the run.
+
+Usage: check_pipeline.py --run DIR --geometry linear [--solver liquid-continuum]
+"""
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--run", required=True, help="run folder of a deck test")
+    p.add_argument("--geometry", required=True, choices=("linear", "circular"))
+    p.add_argument("--solver", help="liquid-continuum binary")
+    args = p.parse_args(argv)
+    out = os.path.join(args.run, "post_check")
+    cmd = [sys.executable, os.path.join(REPO, "post", "pipeline.py"), args.run, "--geometry", args.geometry,
+           "--log", os.path.join(args.run, "liquid.log"), "--n-windows", "2", "--initial-snapshot",
+           "--fit-all-windows", "--out", out] + (["--solver", args.solver] if args.solver else [])
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    sys.stdout.write(r.stdout)
+    sys.stderr.write(r.stderr)
+    failures = []
+
+    def check(cond, message):
+        if not cond:
+            failures.append(message)
+
+    check(r.returncode == 0, "pipeline.py exit status %d" % r.returncode)
+    if r.returncode == 0:
+        s = json.load(open(os.path.join(out, "summary.json")))
+        check([w["snapshots"] for w in s["windows"]][0] == 1, "first window is not the t = 0 snapshot")
+        c = s["continuum"]
+        check(c is not None and math.isfinite(c["C_mm2"]) and c["C_mm2"] > 0, "no fitted C: %r" % (c,))
+        cons = s["conservation"]
+        check(cons is not None and cons["max_abs_relative_change"] < 1e-12,
+              "liquid conservation from liquid.log: %r" % (cons,))
+        check(s["band"].get("heights_fitted", 0) > 0, "no height of the shear band fitted")
+        for name in ("bins.csv", "band.csv", "continuum.csv", "fig4.png", "fig2b.png"):
+            check(os.path.getsize(os.path.join(out, name)) > 100, "missing output " + name)
+    for f in failures:
+        print("FAIL: " + f)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
