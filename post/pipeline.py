@@ -187,18 +187,31 @@ def depletion(rows, zs, fits, geometry, z_min, edge_factor=2.0, column="bridge_v
 
 # -------------------------------------------------------------- pipeline ---
 
+def _problem(args, table, bins_csv, duration, target_window="last"):
+    """The continuum problem of the pipeline's domain and --fit-quantity (Python solver)."""
+    return continuum.problem_from_table(
+        table, bins_csv, q_column=args.fit_quantity, target_window=target_window, duration=duration,
+        z_min=args.z_min_mm * 1e-3, z_max=args.z_max_mm * 1e-3 if args.z_max_mm is not None else math.inf)
+
+
+def _solver_args(args, bins_csv, duration):
+    """liquid-continuum options shared by every solve of the pipeline."""
+    return (["--input", bins_csv, "--q-column", args.fit_quantity, "--duration", repr(duration),
+             "--z-min-mm", args.z_min_mm, "--steps", args.steps]
+            + (["--z-max-mm", args.z_max_mm] if args.z_max_mm is not None else []))
+
+
+def _c_range(args):
+    return tuple(float(v) for v in args.C_range_mm2.split(":"))
+
+
 def _fit_all_windows(args, table, bins_csv, results, dt):
     """C fitted to every window after the first at once (Python solver): each window's
     q against the solution at its mean step. Returns (C [m^2], per-window list)."""
     t0 = np.mean(results[0].steps)
-    problems = []
-    for r in results[1:]:
-        problems.append(continuum.problem_from_table(
-            table, bins_csv, q_column=args.fit_quantity, target_window=str(int(r.index)),
-            duration=(np.mean(r.steps) - t0) * dt, z_min=args.z_min_mm * 1e-3,
-            z_max=args.z_max_mm * 1e-3 if args.z_max_mm is not None else math.inf))
-    lo, hi = (float(v) for v in args.C_range_mm2.split(":"))
-    C = continuum.fit_c_multi(problems, (lo, hi), args.steps)
+    problems = [_problem(args, table, bins_csv, (np.mean(r.steps) - t0) * dt, str(int(r.index)))
+                for r in results[1:]]
+    C = continuum.fit_c_multi(problems, _c_range(args), args.steps)
     per_window = []
     for r, prob in zip(results[1:], problems):
         res, n = continuum.residual(prob, continuum.solve(prob, C, args.steps))
@@ -209,25 +222,29 @@ def _fit_all_windows(args, table, bins_csv, results, dt):
     return C, per_window
 
 
-def _solve_at(args, table, bins_csv, solver, duration, c_mm2, out):
-    """The continuum solution at a given C (no fit): its report, with the output CSV."""
-    path = os.path.join(out, "continuum_C%g.csv" % c_mm2)
+def _python_report(prob, C, q):
+    res, n = continuum.residual(prob, q)
+    return {"C_mm2": C / continuum.MM2, "C_m2": C, "rms_residual": math.sqrt(res / n) if n else None,
+            "integral_initial": prob.integral(prob.q0), "integral_final": prob.integral(q),
+            "solver": "python"}
+
+
+def _solve_at(args, table, bins_csv, solver, duration, C, csv_path, json_path):
+    """The continuum solution at a given C [m^2] (no fit) against the last window:
+    written to csv_path, its report to json_path and returned."""
     if solver:
-        rep = continuum.run_solver(solver, [
-            "--input", bins_csv, "--q-column", args.fit_quantity, "--C-mm2", c_mm2,
-            "--duration", repr(duration), "--z-min-mm", args.z_min_mm, "--steps", args.steps,
-            "--target-window", "last", "--output", path]
-            + (["--z-max-mm", args.z_max_mm] if args.z_max_mm is not None else []),
-            os.path.join(out, "continuum_C%g.json" % c_mm2))
+        rep = continuum.run_solver(solver, _solver_args(args, bins_csv, duration) + [
+            "--C-mm2", repr(C / continuum.MM2), "--target-window", "last", "--output", csv_path],
+            json_path)
+        rep["solver"] = solver
     else:
-        prob = continuum.problem_from_table(
-            table, bins_csv, q_column=args.fit_quantity, duration=duration, z_min=args.z_min_mm * 1e-3,
-            z_max=args.z_max_mm * 1e-3 if args.z_max_mm is not None else math.inf)
-        q = continuum.solve(prob, c_mm2 * continuum.MM2, args.steps)
-        continuum.write_solution(path, prob, q)
-        res, n = continuum.residual(prob, q)
-        rep = {"C_mm2": c_mm2, "rms_residual": math.sqrt(res / n) if n else None}
-    rep["output"] = path
+        prob = _problem(args, table, bins_csv, duration)
+        q = continuum.solve(prob, C, args.steps)
+        continuum.write_solution(csv_path, prob, q)
+        rep = _python_report(prob, C, q)
+        with open(json_path, "w") as fh:
+            json.dump(rep, fh, indent=2)
+    rep["output"] = csv_path
     return rep
 
 
@@ -390,36 +407,22 @@ def run_pipeline(args):
         c_all = None
         if args.fit_all_windows:
             c_all, per_window = _fit_all_windows(args, table, bins_csv, results, dt)
-        if solver and c_all is not None:
-            rep = continuum.run_solver(solver, [
-                "--input", bins_csv, "--q-column", args.fit_quantity, "--C-mm2", repr(c_all / continuum.MM2),
-                "--target-window", "last", "--duration", repr(duration), "--z-min-mm", args.z_min_mm,
-                "--steps", args.steps, "--output", cont_csv]
-                + (["--z-max-mm", args.z_max_mm] if args.z_max_mm is not None else []), cont_json)
-            rep["solver"] = solver
+            rep = _solve_at(args, table, bins_csv, solver, duration, c_all, cont_csv, cont_json)
         elif solver:
-            rep = continuum.run_solver(solver, [
-                "--input", bins_csv, "--q-column", args.fit_quantity,
-                "--fit", "--duration", repr(duration), "--z-min-mm", args.z_min_mm,
-                "--C-range-mm2", args.C_range_mm2, "--steps", args.steps, "--output", cont_csv]
-                + (["--z-max-mm", args.z_max_mm] if args.z_max_mm is not None else []), cont_json)
+            rep = continuum.run_solver(solver, _solver_args(args, bins_csv, duration) + [
+                "--fit", "--C-range-mm2", args.C_range_mm2, "--output", cont_csv], cont_json)
             rep["solver"] = solver
         else:
-            notes.append("liquid-continuum not found (build it, or set LIQUID_CONTINUUM): "
-                         "used the Python solver")
-            prob = continuum.problem_from_table(
-                table, bins_csv, q_column=args.fit_quantity, duration=duration, z_min=args.z_min_mm * 1e-3,
-                z_max=args.z_max_mm * 1e-3 if args.z_max_mm is not None else math.inf)
-            lo, hi = (float(v) for v in args.C_range_mm2.split(":"))
-            C = c_all if c_all is not None else continuum.fit_c(prob, (lo, hi), args.steps)
+            prob = _problem(args, table, bins_csv, duration)
+            C = continuum.fit_c(prob, _c_range(args), args.steps)
             q = continuum.solve(prob, C, args.steps)
             continuum.write_solution(cont_csv, prob, q)
-            res, n = continuum.residual(prob, q)
-            rep = {"C_mm2": C / continuum.MM2, "C_m2": C, "rms_residual": math.sqrt(res / n) if n else None,
-                   "integral_initial": prob.integral(prob.q0), "integral_final": prob.integral(q),
-                   "solver": "python"}
+            rep = _python_report(prob, C, q)
             with open(cont_json, "w") as fh:
                 json.dump(rep, fh, indent=2)
+        if not solver:
+            notes.append("liquid-continuum not found (build it, or set LIQUID_CONTINUUM): "
+                         "used the Python solver")
         rep["duration"] = duration
         rep["quantity"] = args.fit_quantity
         rep["fit"] = "all windows" if c_all is not None else "last window"
@@ -428,8 +431,11 @@ def run_pipeline(args):
         summary["continuum"] = rep
         summary["outputs"]["continuum"] = cont_csv
         if args.compare_c_mm2 is not None and args.compare_c_mm2 >= 0:
+            stem = os.path.join(out, "continuum_C%g" % args.compare_c_mm2)
             summary["continuum_compare"] = _solve_at(args, table, bins_csv, solver, duration,
-                                                     args.compare_c_mm2, out)
+                                                     args.compare_c_mm2 * continuum.MM2,
+                                                     stem + ".csv", stem + ".json")
+            summary["continuum_compare"]["C_mm2"] = args.compare_c_mm2
             summary["outputs"]["continuum_compare"] = summary["continuum_compare"]["output"]
 
     # 5. conservation from the log
