@@ -12,7 +12,8 @@ using namespace LAMMPS_NS;
 
 ComputeLiquidAtom::ComputeLiquidAtom(LAMMPS* lmp, int& iarg, int narg, char** arg)
     : Compute(lmp, iarg, narg, arg) {
-  if (narg != iarg) error->all(FLERR, "compute liquid/atom takes no arguments: compute ID group liquid/atom");
+  if (narg != iarg)
+    error->compute_error(FLERR, this, "takes no arguments: compute ID group-ID liquid/atom");
   peratom_flag = 1;
   size_peratom_cols = 0;
 }
@@ -21,7 +22,7 @@ ComputeLiquidAtom::~ComputeLiquidAtom() { memory->destroy(output_); }
 
 void ComputeLiquidAtom::init() {
   Fix* fix = modify->find_fix_style_strict("liquid/bridge", 0);
-  if (!fix) error->all(FLERR, "compute liquid/atom requires fix liquid/bridge");
+  if (!fix) error->compute_error(FLERR, this, "requires a fix liquid/bridge in the deck");
   fix_ = static_cast<FixLiquidBridge*>(fix);
 }
 

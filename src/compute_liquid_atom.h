@@ -1,5 +1,11 @@
 // compute liquid/atom: liquid per grain [m^3], its film plus half of each of
 // its bridges, for dumps and VTK. Doc: doc/compute_liquid_atom.md
+#ifdef COMPUTE_CLASS
+// For LIGGGHTS' own style generation (source-tree build, Make.sh); the
+// CMake build registers the style at start-up (package_styles.cpp).
+ComputeStyle(liquid/atom,ComputeLiquidAtom)
+#else
+
 #ifndef LMP_COMPUTE_LIQUID_ATOM_H
 #define LMP_COMPUTE_LIQUID_ATOM_H
 
@@ -26,4 +32,5 @@ class ComputeLiquidAtom : public Compute {
 
 }  // namespace LAMMPS_NS
 
+#endif
 #endif

@@ -1,7 +1,10 @@
 #include "compute_liquid_bridge_local.h"
 
+#include <algorithm>
+#include <unordered_map>
 #include <vector>
 
+#include "atom.h"
 #include "error.h"
 #include "memory.h"
 #include "modify.h"
@@ -14,8 +17,8 @@ using namespace LAMMPS_NS;
 ComputeLiquidBridgeLocal::ComputeLiquidBridgeLocal(LAMMPS* lmp, int& iarg, int narg, char** arg)
     : Compute(lmp, iarg, narg, arg) {
   if (narg != iarg)
-    error->all(FLERR, "compute liquid/bridge/local takes no arguments: "
-                      "compute ID group liquid/bridge/local");
+    error->compute_error(FLERR, this,
+                         "takes no arguments: compute ID group-ID liquid/bridge/local");
   local_flag = 1;
   size_local_cols = kColumns;
   size_local_rows = 0;
@@ -25,7 +28,7 @@ ComputeLiquidBridgeLocal::~ComputeLiquidBridgeLocal() { memory->destroy(rows_); 
 
 void ComputeLiquidBridgeLocal::init() {
   Fix* fix = modify->find_fix_style_strict("liquid/bridge", 0);
-  if (!fix) error->all(FLERR, "compute liquid/bridge/local requires fix liquid/bridge");
+  if (!fix) error->compute_error(FLERR, this, "requires a fix liquid/bridge in the deck");
   fix_ = static_cast<FixLiquidBridge*>(fix);
 }
 
@@ -33,6 +36,7 @@ void ComputeLiquidBridgeLocal::compute_local() {
   invoked_local = update->ntimestep;
   std::vector<FixLiquidBridge::BridgeRow> bridges;
   fix_->bridge_rows(bridges);
+  keep_bridges_in_group(bridges);
   const int n = static_cast<int>(bridges.size());
   if (n > nmax_) {
     nmax_ = n;
@@ -54,6 +58,27 @@ void ComputeLiquidBridgeLocal::compute_local() {
   }
   size_local_rows = n;
   array_local = rows_;
+}
+
+// A bridge is listed when both of its grains are in the group. Rows name the
+// grains by atom ID; the group masks of owned and ghost atoms give the rule
+// on every rank (ghosts carry their mask), so each bridge is still listed
+// exactly once world-wide.
+void ComputeLiquidBridgeLocal::keep_bridges_in_group(std::vector<FixLiquidBridge::BridgeRow>& bridges) {
+  if (groupbit == 1) return;  // group all
+  const int n = atom->nlocal + atom->nghost;
+  std::unordered_map<int, int> mask_of_tag;
+  mask_of_tag.reserve(n);
+  for (int i = 0; i < n; ++i) mask_of_tag[atom->tag[i]] = atom->mask[i];
+  auto in_group = [&](int tag) {
+    auto it = mask_of_tag.find(tag);
+    return it != mask_of_tag.end() && (it->second & groupbit);
+  };
+  bridges.erase(std::remove_if(bridges.begin(), bridges.end(),
+                               [&](const FixLiquidBridge::BridgeRow& b) {
+                                 return !(in_group(b.tag_i) && in_group(b.tag_j));
+                               }),
+                bridges.end());
 }
 
 double ComputeLiquidBridgeLocal::memory_usage() { return nmax_ * kColumns * sizeof(double); }

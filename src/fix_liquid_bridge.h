@@ -8,7 +8,9 @@
 // (model M2, migration), or sets all bridges to one Laplace pressure (model
 // M1, suction). physics.md sections 3 and 5; doc/fix_liquid_bridge.md.
 #ifdef FIX_CLASS
-// Registered at start-up by package_styles.cpp (not through style_fix.h).
+// For LIGGGHTS' own style generation (source-tree build, Make.sh); the
+// CMake build registers the style at start-up (package_styles.cpp).
+FixStyle(liquid/bridge,FixLiquidBridge)
 #else
 
 #ifndef LMP_FIX_LIQUID_BRIDGE_H

@@ -1,19 +1,57 @@
 // liggghts-liquid: LIGGGHTS 3.8 with the liquid-bridge package's styles
 // registered at start-up. Same command line and behaviour as `liggghts`
-// (LIGGGHTS' own main.cpp), plus one call that adds our styles.
+// (LIGGGHTS' own main.cpp), plus one call that adds our styles, and `-h`
+// lists them after LIGGGHTS' own style lists.
 #include <mpi.h>
 #include <signal.h>
 #include <string.h>
 
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "contact_models.h"
 #include "input.h"
 #include "lammps.h"
+#include "modify.h"
 #include "signal_handling.h"
+#include "universe.h"
 
 #include "package_styles.h"
+#include "private_access.h"
 
 using namespace LAMMPS_NS;
 
-static void install_signal_handlers() {
+namespace liquid {
+namespace detail {
+
+// LAMMPS::help() and LAMMPS::print_style() are private; LIGGGHTS calls help()
+// from its constructor, before a package can add styles. The cohesion-model
+// table of the contact-model factory is private too. Same shim as
+// private_access.h.
+struct LammpsHelp {
+  using type = void (LAMMPS::*)();
+  friend type member_pointer(LammpsHelp);
+};
+struct LammpsPrintStyle {
+  using type = void (LAMMPS::*)(const char*, int&);
+  friend type member_pointer(LammpsPrintStyle);
+};
+struct FactoryCohesionModels {
+  using type = std::map<std::string, int> LIGGGHTS::ContactModels::Factory::*;
+  friend type member_pointer(FactoryCohesionModels);
+};
+template struct PrivateMember<LammpsHelp, &LAMMPS::help>;
+template struct PrivateMember<LammpsPrintStyle, &LAMMPS::print_style>;
+template struct PrivateMember<FactoryCohesionModels, &LIGGGHTS::ContactModels::Factory::cohesion_models>;
+
+}  // namespace detail
+}  // namespace liquid
+
+namespace {
+
+void install_signal_handlers() {
   // As LIGGGHTS does: SIGINT/SIGTERM stop the run cleanly at the next step,
   // SIGUSR1 writes a restart.
   struct sigaction int_action, usr1_action;
@@ -26,10 +64,74 @@ static void install_signal_handlers() {
   sigaction(SIGUSR1, &usr1_action, nullptr);
 }
 
+bool is_help_flag(const char* arg) { return strcmp(arg, "-h") == 0 || strcmp(arg, "-help") == 0; }
+
+template <typename Map>
+std::set<std::string> keys(const Map& map) {
+  std::set<std::string> names;
+  for (const auto& entry : map) names.insert(entry.first);
+  return names;
+}
+
+template <typename Map>
+std::vector<std::string> added_keys(const std::set<std::string>& before, const Map& after) {
+  std::vector<std::string> added;
+  for (const auto& entry : after)
+    if (!before.count(entry.first)) added.push_back(entry.first);
+  return added;
+}
+
+// One section in LIGGGHTS' format: its title line (`* Fix styles`, as
+// LAMMPS::help() spells it) and the names in columns.
+void print_section(LAMMPS* lmp, const char* title, const std::vector<std::string>& names) {
+  fprintf(lmp->screen, "* %s\n", title);
+  int pos = 160;
+  for (const auto& name : names) (lmp->*member_pointer(liquid::detail::LammpsPrintStyle{}))(name.c_str(), pos);
+  fprintf(lmp->screen, "\n\n");
+}
+
+// `liggghts-liquid -h`: LIGGGHTS' help (options and its compiled-in styles),
+// then the styles this package registered, found as what registration added
+// to the style tables.
+void print_help(int argc, char** argv) {
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i)
+    if (!is_help_flag(argv[i])) args.push_back(argv[i]);
+  char log_flag[] = "-log", log_none[] = "none";
+  args.push_back(log_flag);
+  args.push_back(log_none);
+  args.push_back(nullptr);
+  LAMMPS* lmp = new LAMMPS(static_cast<int>(args.size()) - 1, args.data(), MPI_COMM_WORLD);
+
+  auto& cohesion = LIGGGHTS::ContactModels::Factory::instance().*
+                   member_pointer(liquid::detail::FactoryCohesionModels{});
+  const auto cohesion_before = keys(cohesion);
+  const auto fixes_before = keys(liquid::detail::fix_map(lmp->modify));
+  const auto computes_before = keys(liquid::detail::compute_map(lmp->modify));
+  liquid::register_package_styles(lmp);
+
+  if (lmp->universe->me == 0 && lmp->screen) {
+    (lmp->*member_pointer(liquid::detail::LammpsHelp{}))();
+    fprintf(lmp->screen,
+            "\nStyles of the liquid-bridge package (liggghts-liquid), registered at start-up\n\n");
+    print_section(lmp, "Cohesion models for pair gran:", added_keys(cohesion_before, cohesion));
+    print_section(lmp, "Fix styles", added_keys(fixes_before, liquid::detail::fix_map(lmp->modify)));
+    print_section(lmp, "Compute styles:",
+                  added_keys(computes_before, liquid::detail::compute_map(lmp->modify)));
+  }
+  delete lmp;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   install_signal_handlers();
   MPI_Init(&argc, &argv);
-  {
+  bool help = false;
+  for (int i = 1; i < argc; ++i) help = help || is_help_flag(argv[i]);
+  if (help) {
+    print_help(argc, argv);
+  } else {
     LAMMPS* lammps = new LAMMPS(argc, argv, MPI_COMM_WORLD);
     liquid::register_package_styles(lammps);
     lammps->input->file();
