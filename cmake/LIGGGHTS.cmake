@@ -16,7 +16,7 @@ find_path(LIGGGHTS_INCLUDE_DIR NAMES lammps.h granular_styles.h
   HINTS ${LIGGGHTS_ROOT}/include/liggghts ${LIGGGHTS_ROOT}/src ${LIGGGHTS_ROOT}
   PATHS /usr/include/liggghts /usr/local/include/liggghts
   NO_DEFAULT_PATH)
-find_library(LIGGGHTS_LIBRARY NAMES liggghts lmp_auto lmp_mpi
+find_library(LIGGGHTS_LIBRARY NAMES liggghts lmp_auto lmp_mpi NAMES_PER_DIR
   HINTS ${LIGGGHTS_ROOT}/lib ${LIGGGHTS_ROOT}/src ${LIGGGHTS_ROOT}
   PATHS /usr/lib/x86_64-linux-gnu /usr/lib /usr/local/lib)
 
@@ -28,6 +28,62 @@ if(NOT LIGGGHTS_INCLUDE_DIR OR NOT LIGGGHTS_LIBRARY)
 endif()
 message(STATUS "LIGGGHTS headers: ${LIGGGHTS_INCLUDE_DIR}")
 message(STATUS "LIGGGHTS library: ${LIGGGHTS_LIBRARY}")
+
+# --- version check: the package is written against LIGGGHTS 3.8 ------------
+# Sources of the version, first found wins: version_liggghts.txt (a source
+# tree), version_liggghts.h (written by LIGGGHTS' Make.sh), the library's
+# file name (libliggghts.so.3.8.0), the version string compiled into the
+# library ("LIGGGHTS-PUBLIC 3.8.0, compiled ...").
+option(LIGGGHTS_SKIP_VERSION_CHECK "Build against a LIGGGHTS other than 3.8.x (unsupported)" OFF)
+function(liggghts_detect_version out_version out_source)
+  set(version "")
+  set(source "")
+  if(EXISTS ${LIGGGHTS_INCLUDE_DIR}/version_liggghts.txt)
+    file(STRINGS ${LIGGGHTS_INCLUDE_DIR}/version_liggghts.txt line LIMIT_COUNT 1)
+    string(REGEX MATCH "[0-9]+\\.[0-9]+(\\.[0-9]+)?" version "${line}")
+    set(source "${LIGGGHTS_INCLUDE_DIR}/version_liggghts.txt")
+  endif()
+  if(NOT version AND EXISTS ${LIGGGHTS_INCLUDE_DIR}/version_liggghts.h)
+    file(STRINGS ${LIGGGHTS_INCLUDE_DIR}/version_liggghts.h line REGEX "LIGGGHTS_VERSION" LIMIT_COUNT 1)
+    string(REGEX MATCH "[0-9]+\\.[0-9]+\\.[0-9]+" version "${line}")
+    set(source "${LIGGGHTS_INCLUDE_DIR}/version_liggghts.h")
+  endif()
+  if(NOT version)
+    get_filename_component(real ${LIGGGHTS_LIBRARY} REALPATH)
+    get_filename_component(name ${real} NAME)
+    if(name MATCHES "\\.so\\.([0-9]+\\.[0-9]+\\.[0-9]+)$")
+      set(version ${CMAKE_MATCH_1})
+      set(source "${real}")
+    endif()
+  endif()
+  if(NOT version)
+    file(STRINGS ${LIGGGHTS_LIBRARY} line REGEX "LIGGGHTS-PUBLIC [0-9]+\\.[0-9]+\\.[0-9]+" LIMIT_COUNT 1)
+    string(REGEX MATCH "[0-9]+\\.[0-9]+\\.[0-9]+" version "${line}")
+    set(source "the version string in ${LIGGGHTS_LIBRARY}")
+  endif()
+  set(${out_version} "${version}" PARENT_SCOPE)
+  set(${out_source} "${source}" PARENT_SCOPE)
+endfunction()
+
+liggghts_detect_version(LIGGGHTS_VERSION LIGGGHTS_VERSION_SOURCE)
+if(NOT LIGGGHTS_VERSION)
+  message(WARNING "Could not find the LIGGGHTS version (no version_liggghts.txt or "
+                  "version_liggghts.h next to the headers, none in the library); "
+                  "the package needs LIGGGHTS 3.8.x.")
+elseif(NOT LIGGGHTS_VERSION MATCHES "^3\\.8(\\.|$)")
+  set(_msg "LIGGGHTS ${LIGGGHTS_VERSION} found (${LIGGGHTS_VERSION_SOURCE}), but liggghts-liquid "
+           "needs LIGGGHTS 3.8.x: it uses 3.8's contact-model templates (GranStyle, "
+           "ContactModel) and class layouts (Modify, Settings).\n"
+           "Point -DLIGGGHTS_ROOT at a LIGGGHTS 3.8 build (LIGGGHTS-PUBLIC tag 3.8.0), "
+           "or add -DLIGGGHTS_SKIP_VERSION_CHECK=ON to try anyway.")
+  if(LIGGGHTS_SKIP_VERSION_CHECK)
+    message(WARNING ${_msg})
+  else()
+    message(FATAL_ERROR ${_msg})
+  endif()
+else()
+  message(STATUS "LIGGGHTS version: ${LIGGGHTS_VERSION} (from ${LIGGGHTS_VERSION_SOURCE})")
+endif()
 
 # --- style_*.h for the contact models --------------------------------------
 # LIGGGHTS' own build (Make.sh) writes, for each model kind, a header that
