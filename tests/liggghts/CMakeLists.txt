@@ -8,7 +8,7 @@ set(LIGGGHTS_TEST_ENV
   MPIEXEC=${MPIEXEC_EXECUTABLE}
   PYTHONDONTWRITEBYTECODE=1)
 
-foreach(name foundation bridge_mechanics bad_input conservation user_interface)
+foreach(name foundation bridge_mechanics bad_input conservation user_interface cluster_and_source_tree)
   add_test(NAME liggghts_${name}
     COMMAND ${SYSTEM_PYTHON3} -m pytest -q -p no:cacheprovider
             ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
