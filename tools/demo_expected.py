@@ -5,11 +5,8 @@ displacement (0.1 m) next to the ones this run obtained.
 Usage: tools/demo_expected.py OUT_DIR DISPLACEMENT_M
 
 Reads OUT_DIR/post/summary.json (post/pipeline.py) and OUT_DIR/liquid.log
-(the deck's liquid figures). The expected values are those of the reference
-run of the demo (2 MPI ranks, Debian 12 LIGGGHTS 3.8, see REFERENCE below)
-with the spread to expect from another machine or MPI layout: the
-trajectories of a granular shear differ in detail between builds, the
-averages do not.
+(the deck's liquid figures); the expected values and where they come from:
+REFERENCE below.
 """
 
 import json
@@ -17,18 +14,23 @@ import math
 import os
 import sys
 
-# The reference run: tools/demo.sh with its defaults (linear cell, 4 087
-# grains, M2, P = 100 Pa, V = 15 mm/s, 0.1 m of shear). Ranges: what another
-# machine should give (values outside them mean something changed).
+# Expected for the demo's settings (linear cell, 4 087 grains, M2,
+# P = 100 Pa, V = 15 mm/s) after 0.1 m of shear, from the measurements of
+# doc/split_bottom_cells.md ("Linear cell, measured" and the table of "The
+# fast setting"): erf band fits over 10-30 mm of shear, 325 ruptures per mm,
+# 12 900 bridges in steady shear; the depletion from the continuum estimate
+# in WHY below. Ranges: what another machine or MPI layout should give (the
+# trajectories of a granular shear differ in detail between builds, these
+# averages do not); a value outside them means something changed.
 REFERENCE_DISP = 0.1
 REFERENCE = [
-    # key, label, unit, scale, reference value, low, high
-    ("x_c", "shear band centre at the surface (slit at 25 mm)", "mm", 1e3, None, None, None),
-    ("w_min", "band width W near the bottom", "mm", 1e3, None, None, None),
-    ("w_max", "band width W at the surface", "mm", 1e3, None, None, None),
-    ("depletion", "depletion of Q_b in the band centre vs its edges", "%", 100.0, None, None, None),
-    ("ruptures", "bridge ruptures during the shear", "", 1.0, None, None, None),
-    ("bridges", "bridges at the end", "", 1.0, None, None, None),
+    # key, label, unit, scale, expected value, low, high
+    ("x_c", "shear band centre at the surface (slit at 25 mm)", "mm", 1e3, 25.0e-3, 23.0e-3, 27.0e-3),
+    ("w_min", "band width W near the bottom", "mm", 1e3, 4.5e-3, 2.0e-3, 6.0e-3),
+    ("w_max", "band width W at the surface", "mm", 1e3, 9.8e-3, 6.5e-3, 12.0e-3),
+    ("depletion", "depletion of Q_b in the band centre vs its edges", "%", 100.0, 0.03, -0.05, 0.10),
+    ("ruptures", "bridge ruptures during the shear (325 per mm)", "", 1.0, 32500, 27000, 38000),
+    ("bridges", "bridges at the end", "", 1.0, 12900, 12000, 13800),
     ("conservation", "total liquid, max relative change", "", 1.0, None, None, 1e-12),
 ]
 
@@ -38,7 +40,8 @@ law dQ/dt = C Laplacian(|gamma_dot| Q), so the relative change of Q in a band
 of width W is about C / W^2 per unit of shear strain. With the paper's
 C = 0.0675 mm^2 and W = 3-9 mm that is 1e-3 to 7e-3 per unit strain; 0.1 m of
 displacement shears the band by a strain of about 0.1 m / (sqrt(pi) W), 6-20,
-hence a few per cent of depletion, within the scatter of the bins. The
+hence a few per cent of depletion above z = 3 mm (more only near the bottom,
+where the band is narrowest), within the scatter of the bins. The
 paper's 50 % needs about 8 m (tools/paper_runs.sh linear, 1.5 h on 2 cores;
 doc/split_bottom_cells.md). What 0.1 m does show: a shear band above the
 slit, ruptures and re-formations by the thousand, and liquid conserved to
@@ -114,17 +117,18 @@ def main(argv):
     reference = abs(disp - REFERENCE_DISP) < 1e-9
     print()
     if reference:
-        print("expected for %g m of shear (reference run) and obtained:" % disp)
+        print("expected for %g m of shear (measurements in doc/split_bottom_cells.md) and "
+              "obtained:" % disp)
     else:
         print("obtained for %g m of shear (the expected values below are for the default "
               "%g m only):" % (disp, REFERENCE_DISP))
-    print("  %-52s %-22s %s" % ("", "expected", "this run"))
+    print("  %-52s %-26s %s" % ("", "expected", "this run"))
     for key, label, unit, scale, ref, low, high in REFERENCE:
         if not reference:
             expected = "-"
         elif ref is not None and low is not None:
-            expected = "%s (%s-%s)" % (fmt(ref, scale, unit), fmt(low, scale, unit).split()[0],
-                                       fmt(high, scale, unit).split()[0])
+            expected = "%s (%s to %s)" % (fmt(ref, scale, unit), fmt(low, scale, unit).split()[0],
+                                          fmt(high, scale, unit).split()[0])
         elif high is not None:
             expected = "< %s" % fmt(high, scale, unit)
         else:
@@ -135,7 +139,7 @@ def main(argv):
             flag = "  <- outside the expected range"
         if reference and value is not None and low is not None and value < low:
             flag = "  <- outside the expected range"
-        print("  %-52s %-22s %s%s" % (label, expected, fmt(value, scale, unit), flag))
+        print("  %-52s %-26s %s%s" % (label, expected, fmt(value, scale, unit), flag))
     print()
     print(WHY)
     return 0

@@ -13,8 +13,9 @@
 #                       (edits here are seen by the next `make auto`)
 #   --eigen DIR         Eigen 3 headers (default: pkg-config eigen3, else
 #                       /usr/include/eigen3)
-#   --no-makefile-user  do not add the Eigen include path to
-#                       src/MAKE/Makefile.user (add -I<eigen> to LMP_INC yourself)
+#   --no-makefile-user  do not add the include paths to src/MAKE/Makefile.user
+#                       (add -iquote.. -I<eigen> to LMP_INC, or to CCFLAGS of
+#                       src/MAKE/Makefile.<machine>, yourself)
 #   --force             install into a LIGGGHTS other than 3.8.x
 #   --uninstall         remove what an earlier run installed
 #   --dry-run           print what would be done
@@ -30,7 +31,7 @@ REPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 SRC_OURS="$REPO_ROOT/src"
 MODE=copy EIGEN="" MAKEFILE_USER=yes FORCE=no UNINSTALL=no DRY=no TARGET=""
 
-usage() { sed -n '2,27p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { awk 'NR > 1 && /^#/ {sub(/^# ?/, ""); print; next} NR > 1 {exit}' "${BASH_SOURCE[0]}"; }
 die() { echo "install_into_liggghts.sh: error: $*" >&2; exit 1; }
 say() { echo "install_into_liggghts.sh: $*"; }
 run() { if [ "$DRY" = yes ]; then echo "  $*"; else "$@"; fi; }
@@ -120,26 +121,27 @@ fi
 # Styles and their helpers, flat in src/ as LIGGGHTS keeps its own; not
 # main.cpp (LIGGGHTS has its own) nor package_styles.* (the CMake route's
 # start-up registration; here Make.sh's style headers do that).
-# src/capillary/ (the LIGGGHTS-free physics) keeps its folder, because the
-# styles include "capillary/..."; LIGGGHTS' Makefile compiles src/*.cpp only,
-# so each capillary/*.cpp gets a one-line liquid_capillary_*.cpp in src/.
+# src/capillary/ (the LIGGGHTS-free physics) keeps its folder for its
+# headers, because the sources include "capillary/..."; LIGGGHTS' Makefile
+# compiles src/*.cpp only, so each capillary/*.cpp goes to src/ as
+# liquid_capillary_*.cpp (the same file: its includes name "capillary/...").
 declare -a FILES=()
 for f in "$SRC_OURS"/*.h "$SRC_OURS"/*.cpp; do
   case "$(basename "$f")" in main.cpp|package_styles.cpp|package_styles.h) continue ;; esac
   FILES+=("$(basename "$f")")
 done
-for f in "$SRC_OURS"/capillary/*.h "$SRC_OURS"/capillary/*.cpp; do
+for f in "$SRC_OURS"/capillary/*.h; do
   FILES+=("capillary/$(basename "$f")")
 done
-declare -a WRAPPERS=()
+declare -a CAPILLARY_SOURCES=()
 for f in "$SRC_OURS"/capillary/*.cpp; do
-  WRAPPERS+=("liquid_capillary_$(basename "$f")")
+  CAPILLARY_SOURCES+=("$(basename "$f")")
 done
 
 # A file of that name that we did not install is LIGGGHTS': never overwrite it.
 declare -A OURS=()
 if [ -f "$MANIFEST" ]; then while read -r f; do OURS["$f"]=1; done < "$MANIFEST"; fi
-for f in "${FILES[@]}" "${WRAPPERS[@]}"; do
+for f in "${FILES[@]}" "${CAPILLARY_SOURCES[@]/#/liquid_capillary_}"; do
   if [ -e "$LSRC/$f" ] || [ -L "$LSRC/$f" ]; then
     [ -n "${OURS[$f]:-}" ] || die "$LSRC/$f exists and is not from an earlier install: not overwriting it"
   fi
@@ -160,14 +162,10 @@ for f in "${FILES[@]}"; do
   else run cp "$SRC_OURS/$f" "$LSRC/$f"; fi
   echo "$f" >> "$MANIFEST.tmp"
 done
-for w in "${WRAPPERS[@]}"; do
-  name="${w#liquid_capillary_}"
-  if [ "$DRY" = yes ]; then echo "  write $LSRC/$w"
-  else
-    printf '// liggghts-liquid: LIGGGHTS compiles src/*.cpp only; this compiles capillary/%s.\n#include "capillary/%s"\n' \
-      "$name" "$name" > "$LSRC/$w"
-  fi
-  echo "$w" >> "$MANIFEST.tmp"
+for f in "${CAPILLARY_SOURCES[@]}"; do
+  if [ "$MODE" = link ]; then run ln -s "$SRC_OURS/capillary/$f" "$LSRC/liquid_capillary_$f"
+  else run cp "$SRC_OURS/capillary/$f" "$LSRC/liquid_capillary_$f"; fi
+  echo "liquid_capillary_$f" >> "$MANIFEST.tmp"
 done
 if [ "$DRY" = yes ]; then rm -f "$MANIFEST.tmp"; else mv "$MANIFEST.tmp" "$MANIFEST"; fi
 
@@ -175,16 +173,19 @@ if [ "$DRY" = yes ]; then rm -f "$MANIFEST.tmp"; else mv "$MANIFEST.tmp" "$MANIF
 if [ "$DRY" = yes ]; then gran_models | sed "s|^|  append to $WHITELIST: |"
 else gran_models >> "$WHITELIST"; fi
 
-# Eigen for src/capillary/young_laplace.cpp: LMP_INC goes into every compile
-# line of Makefile.auto. Makefile.user is made by the first `make auto` from
-# Makefile.user_default (without its 10-line header); do the same if missing.
+# Makefile.auto compiles in src/Obj_auto/ (sources found as ../*.cpp):
+# -iquote.. lets the capillary headers' own includes ("capillary/bridge.h")
+# resolve in src/, and Eigen is for src/capillary/young_laplace.cpp. LMP_INC
+# goes into every compile line. Makefile.user is made by the first
+# `make auto` from Makefile.user_default (without its 10-line header); do
+# the same if it is missing.
 if [ "$MAKEFILE_USER" = yes ]; then
   if [ ! -f "$MAKEUSER" ]; then
     run sh -c "tail -n +11 '$LSRC/MAKE/Makefile.user_default' > '$MAKEUSER'"
   fi
-  if [ "$DRY" = yes ]; then echo "  append to $MAKEUSER: LMP_INC += -I$EIGEN"
+  if [ "$DRY" = yes ]; then echo "  append to $MAKEUSER: LMP_INC += -iquote.. -I$EIGEN"
   else
-    printf '%s\n# Eigen 3 headers for the liquid-bridge package (src/capillary)\nLMP_INC += -I%s\n%s\n' \
+    printf '%s\n# the liquid-bridge package: its capillary/ headers, Eigen 3\nLMP_INC += -iquote.. -I%s\n%s\n' \
       "$BEGIN_MARK" "$EIGEN" "$END_MARK" >> "$MAKEUSER"
   fi
 fi

@@ -197,13 +197,16 @@ def test_install_and_uninstall(tmp_path, mode):
     assert not (src / "package_styles.cpp").exists()
     for name in ("fix_liquid_bridge.cpp", "fix_liquid_bridge.h", "compute_liquid_atom.h",
                  "compute_liquid_bridge_local.cpp", "cohesion_model_liquid_bridge.h",
-                 "liquid_bridge_contact.cpp", "capillary/willett.h", "capillary/young_laplace.cpp"):
+                 "liquid_bridge_contact.cpp", "capillary/willett.h", "capillary/bridge.h"):
         assert filecmp.cmp(src / name, REPO / "src" / name, shallow=False), name
         assert (src / name).is_symlink() == (mode == "link")
-    # one compiled wrapper per capillary source
-    wrappers = sorted(p.name for p in src.glob("liquid_capillary_*.cpp"))
-    assert wrappers == sorted("liquid_capillary_" + p.name for p in (REPO / "src" / "capillary").glob("*.cpp"))
-    assert '#include "capillary/willett.cpp"' in (src / "liquid_capillary_willett.cpp").read_text()
+    # each capillary source flat in src/ (LIGGGHTS compiles src/*.cpp), the headers in capillary/
+    flat = sorted(p.name for p in src.glob("liquid_capillary_*.cpp"))
+    sources = sorted((REPO / "src" / "capillary").glob("*.cpp"))
+    assert flat == ["liquid_capillary_" + p.name for p in sources]
+    for p in sources:
+        assert filecmp.cmp(src / ("liquid_capillary_" + p.name), p, shallow=False)
+    assert not list((src / "capillary").glob("*.cpp"))
     # the style macros LIGGGHTS' Make.sh greps for
     assert "FixStyle(liquid/bridge,FixLiquidBridge)" in (src / "fix_liquid_bridge.h").read_text()
     assert "ComputeStyle(liquid/atom,ComputeLiquidAtom)" in (src / "compute_liquid_atom.h").read_text()
@@ -218,7 +221,7 @@ def test_install_and_uninstall(tmp_path, mode):
     assert "GRAN_MODEL(HERTZ, TANGENTIAL_HISTORY, COHESION_LIQUID_BRIDGE, ROLLING_OFF, SURFACE_DEFAULT)" in ours
     # Eigen for the capillary library, in a Makefile.user made as make auto makes it
     user = (src / "MAKE" / "Makefile.user").read_text()
-    assert user.startswith('USE_MPI = "ON"\n') and "LMP_INC += -I" in user
+    assert user.startswith('USE_MPI = "ON"\n') and "LMP_INC += -iquote.. -I" in user
     # installing again replaces, never duplicates
     assert install(*args, tmp_path / "LIGGGHTS-PUBLIC").returncode == 0
     lines = (src / "style_contact_model_user.whitelist").read_text().splitlines()

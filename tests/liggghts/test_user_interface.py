@@ -172,3 +172,31 @@ def test_example_deck_output_folder_variable(tmp_path):
     assert run.returncode == 0, run.output[-3000:]
     assert sorted(os.listdir(tmp_path)) == ["mine"]
     assert (tmp_path / "mine" / "vtk" / "atoms_100.vtk").is_file()
+
+
+def test_demo_prints_expected_next_to_obtained(tmp_path):
+    """tools/demo_expected.py reads the pipeline's summary and the liquid log."""
+    import json
+    (tmp_path / "post").mkdir()
+    (tmp_path / "post" / "summary.json").write_text(json.dumps({
+        "band": {"surface_centre": 0.0251, "width_min": 0.0041, "width_max": 0.0093},
+        "depletion": {"value": 0.021}}))
+    (tmp_path / "liquid.log").write_text(
+        "timestep 2.9e-05\nStep v_shear_disp f_liquid[1] f_liquid[2] f_liquid[3] f_liquid[4] "
+        "f_liquid[5] f_liquid[6] f_liquid[7] f_liquid[8]\n"
+        "100 0.05 1e-7 1e-7 0 12000 15000 16000 -2e-15 0\n"
+        "200 0.1 1e-7 1e-7 0 12850 45000 46000 4e-15 0\n")
+    proc = subprocess.run([sys.executable, str(REPO / "tools" / "demo_expected.py"), str(tmp_path),
+                           "0.1"], stdout=subprocess.PIPE, text=True, check=True)
+    rows = {l.split("  ")[1].strip(): l for l in proc.stdout.splitlines() if l.startswith("  ") and
+            len(l.split("  ")) > 2}
+    assert rows["shear band centre at the surface (slit at 25 mm)"].rstrip().endswith("25.1 mm")
+    assert rows["band width W at the surface"].rstrip().endswith("9.3 mm")
+    assert rows["depletion of Q_b in the band centre vs its edges"].rstrip().endswith("2.1 %")
+    assert rows["bridges at the end"].rstrip().endswith("12850")
+    assert rows["total liquid, max relative change"].rstrip().endswith("4.0e-15")
+    assert "45000  <- outside the expected range" in proc.stdout  # 45 000 ruptures: too many
+    assert "Why 0.1 m shows little depletion" in proc.stdout
+    other = subprocess.run([sys.executable, str(REPO / "tools" / "demo_expected.py"), str(tmp_path),
+                            "0.3"], stdout=subprocess.PIPE, text=True, check=True).stdout
+    assert "for the default 0.1 m only" in other and "outside" not in other
