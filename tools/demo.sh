@@ -39,7 +39,7 @@ follow_progress() {
   local start=$1 shear_t0="" shear_d0="" now elapsed line step done pct rate left
   while sleep "$EVERY"; do
     now=$(date +%s); elapsed=$((now - start))
-    line=$(grep -v '^#\|^Step' "$OUT/liquid.log" 2>/dev/null | tail -n 1 || true)
+    line=$(awk '$1 ~ /^[0-9]+$/ && NF >= 10 {l = $0} END {print l}' "$OUT/liquid.log" 2>/dev/null || true)
     if [ -n "$line" ]; then
       done=$(awk '{print $2}' <<<"$line")
       if [ -z "$shear_t0" ]; then shear_t0=$now; shear_d0=$done; fi
