@@ -20,7 +20,11 @@ pooled over the window's snapshots):
                       sqrt((dv_y/dx)^2 + (dv_y/dz)^2); for v = v_phi(r, z) e_phi it is
                       sqrt((r d(v_phi/r)/dr)^2 + (dv_phi/dz)^2). Simple shear v_y = G x gives G.
 Derivatives: central differences between neighbouring bin centres, one-sided
-next to empty bins and at the grid edges.
+next to empty bins and at the grid edges. With ``--rate-refine N`` (N > 1) the
+velocity is binned on N times finer bins in x (or r), |gamma_dot| taken there
+and averaged over the fine bins of each bin weighted by their grain counts (the
+same grains whose liquid the bin holds), so that a band a few bins wide keeps
+its peak rate; ``gamma_dot_coarse`` is the rate of the bins themselves.
 
 Writes one CSV row per bin per window (SI units) and a quick-look PNG.
 """
@@ -236,8 +240,11 @@ class WindowResult:
         return self.atom_steps if self.atom_steps else self.bridge_steps
 
 
-def combine_window(grid, index, bounds, atom_records, bridge_records):
-    """Turn per-snapshot sums (dicts step -> sums) of one window into fields."""
+def combine_window(grid, index, bounds, atom_records, bridge_records, fine_records=None, refine=1):
+    """Turn per-snapshot sums (dicts step -> sums) of one window into fields.
+
+    ``fine_records`` (per-snapshot sums on the grid refined ``refine`` times in a) give
+    |gamma_dot| from the finer velocity bins (see the module doc)."""
     vol = grid.volumes()
     nan = np.full(grid.shape, np.nan)
     na_ = len(atom_records)
@@ -268,6 +275,10 @@ def combine_window(grid, index, bounds, atom_records, bridge_records):
                 f[k] = nan.copy()
     g, ga, gz = strain_rate(grid, f["velocity"], f["omega"] if grid.geometry == "circular" else None)
     f["gamma_dot"], f["gamma_dot_a"], f["gamma_dot_z"] = g, ga, gz
+    f["gamma_dot_coarse"] = g
+    if fine_records and refine > 1:
+        fs = {k: sum(r[k] for r in fine_records.values()) for k in ATOM_SUMS}
+        f["gamma_dot"] = refined_rate(grid, refine, fs, len(fine_records))
     return WindowResult(index, bounds, sorted(atom_records), sorted(bridge_records), f)
 
 
@@ -305,6 +316,32 @@ class BinSettings:
     progress: Optional[bool] = None
     r_inner: float = CIRCULAR_R_INNER
     r_outer: float = CIRCULAR_R_OUTER
+    rate_refine: int = 1
+
+
+def refined(grid, n):
+    """The grid with each x (or r) bin split into n."""
+    if n <= 1:
+        return grid
+    e = grid.a_edges
+    fine = np.append((e[:-1, None] + np.diff(e)[:, None] * (np.arange(n)[None, :] / n)).ravel(), e[-1])
+    return Grid(grid.geometry, fine, grid.z_edges, grid.depth)
+
+
+def refined_rate(grid, n, fine_sums, n_snapshots):
+    """|gamma_dot| on the bins from the velocity of n times finer bins (see the module doc):
+    grain-count weighted mean over each bin's fine bins of the fine-bin rate."""
+    fine = refined(grid, n)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v = np.where(fine_sums["nv"] > 0, fine_sums["v"] / fine_sums["nv"], np.nan)
+        om = np.where(fine_sums["nomega"] > 0, fine_sums["omega"] / fine_sums["nomega"], np.nan)
+    g, _, _ = strain_rate(fine, v, om if grid.geometry == "circular" else None)
+    w = np.where(np.isfinite(g), fine_sums["n"], 0.0)
+    na, nz = grid.shape
+    num = np.where(np.isfinite(g), g * w, 0.0).reshape(na, n, nz).sum(axis=1)
+    den = w.reshape(na, n, nz).sum(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(den > 0, num / den, np.nan)
 
 
 def make_grid(settings, box, first_cols=None):
@@ -335,11 +372,13 @@ def make_grid(settings, box, first_cols=None):
                 uniform_edges(z_lo, z_hi, settings.bin_z, "--bin-height"), float(depth))
 
 
-def bin_run(settings, atoms=None, bridges=None):
+def bin_run(settings, atoms=None, bridges=None, bridge_records_out=None):
     """Bin atoms and/or bridges dumps; return (grid, list of WindowResult).
 
     ``atoms``/``bridges`` are dump patterns (or None). Per-snapshot sums are
-    kept (they are small), then combined into the requested windows.
+    kept (they are small), then combined into the requested windows. A dict
+    ``bridge_records_out`` receives the per-snapshot bridge sums {step: {"n", "volume"}}
+    (for profiles and band ratios of every snapshot from the same single read).
     """
     if settings.geometry not in GEOMETRIES:
         raise PostError("unknown geometry %r" % settings.geometry)
@@ -347,7 +386,9 @@ def bin_run(settings, atoms=None, bridges=None):
         raise PostError("give an atoms and/or a bridges dump")
     required_atoms = ("x", "y", "z", "radius", "liquid")
     grid = None
-    atom_recs, bridge_recs = {}, {}
+    fine_grid = None
+    atom_recs, bridge_recs, fine_recs = {}, {}, {}
+    refine = max(1, int(settings.rate_refine or 1))
 
     def want(step):
         if settings.windows is None:
@@ -363,6 +404,9 @@ def bin_run(settings, atoms=None, bridges=None):
             if snap.timestep in atom_recs:
                 raise PostError("%s: step %d appears twice in the atoms dumps" % (snap.path, snap.timestep))
             atom_recs[snap.timestep] = atom_sums(grid, snap.columns, settings.geometry, settings.axis)
+            if refine > 1:
+                fine_grid = fine_grid or refined(grid, refine)
+                fine_recs[snap.timestep] = atom_sums(fine_grid, snap.columns, settings.geometry, settings.axis)
     if bridges is not None:
         for snap in dumpio.read_bridges(bridges, settings.bridge_mapping, want=want,
                                         progress=settings.progress, label="binning bridges"):
@@ -386,8 +430,78 @@ def bin_run(settings, atoms=None, bridges=None):
         if not ar and not br:
             raise PostError("window %s:%s holds no snapshot" % ("" if w[0] is None else w[0],
                                                                 "" if w[1] is None else w[1]))
-        results.append(combine_window(grid, k, w, ar, br))
+        fr = {s: r for s, r in fine_recs.items() if in_window(s, w)}
+        results.append(combine_window(grid, k, w, ar, br, fr, refine))
+    if bridge_records_out is not None:
+        bridge_records_out.update(bridge_recs)
     return grid, results
+
+
+# ------------------------------------------- per-snapshot tables (one read) ---
+
+def _a_measure(grid):
+    """Measure of each x (or r) bin per unit depth: width (linear) or ring area per radian."""
+    e = grid.a_edges
+    return np.diff(e) if grid.geometry == "linear" else 0.5 * (e[1:] ** 2 - e[:-1] ** 2)
+
+
+def _bins_in(grid, ranges):
+    c = grid.a_centres
+    m = np.zeros(len(c), dtype=bool)
+    for lo, hi in ranges:
+        m |= (c >= lo) & (c < hi)
+    return m
+
+
+def band_ratio_table(grid, bridge_records, band, outside, z_min):
+    """Per bridge snapshot: bridge liquid per volume in the x (or r) bins of ``band`` over that
+    in the bins of ``outside`` (liquid_ratio), the same for the bridge number (bridge_ratio),
+    over the rows with centre z > z_min; ranges [(lo, hi)] in m, a bin counts when its centre
+    is inside. Both ratios are 1 for a uniform cell. Returns a dict of columns."""
+    mb, mo = _bins_in(grid, band), _bins_in(grid, outside)
+    if not mb.any() or not mo.any():
+        raise PostError("band or outside range holds no bin centre (bins %.4g..%.4g mm)"
+                        % (grid.a_edges[0] * 1e3, grid.a_edges[-1] * 1e3))
+    rows = grid.z_centres > z_min
+    meas = _a_measure(grid)
+    out = {k: [] for k in ("step", "liquid_band", "liquid_outside", "liquid_ratio", "bridge_ratio")}
+    for step in sorted(bridge_records):
+        r = bridge_records[step]
+        vol = r["volume"][:, rows].sum(axis=1)
+        num = r["n"][:, rows].sum(axis=1)
+        lb, lo_ = vol[mb].sum() / meas[mb].sum(), vol[mo].sum() / meas[mo].sum()
+        nb, no = num[mb].sum() / meas[mb].sum(), num[mo].sum() / meas[mo].sum()
+        out["step"].append(step)
+        out["liquid_band"].append(lb)
+        out["liquid_outside"].append(lo_)
+        out["liquid_ratio"].append(lb / lo_ if lo_ > 0 else math.nan)
+        out["bridge_ratio"].append(nb / no if no > 0 else math.nan)
+    return {k: np.array(v, dtype=float) for k, v in out.items()}
+
+
+def radial_profile_table(grid, bridge_records, z_min, last=1):
+    """Fig. 3's profile: bridge liquid per sample volume vs x (or r), over the rows with centre
+    z > z_min up to the highest row holding a bridge, for each of the last ``last`` bridge
+    snapshots; returns their mean and standard deviation (columns a, a_lo, a_hi,
+    distance_from_outer_wall, content, content_sd, n_snapshots)."""
+    steps = sorted(bridge_records)[-max(1, last):]
+    if not steps:
+        raise PostError("no bridge snapshot")
+    rows = grid.z_centres > z_min
+    filled = np.zeros(len(rows), dtype=bool)
+    for st in steps:
+        filled |= bridge_records[st]["n"].sum(axis=0) > 0
+    top = np.nonzero(filled)[0].max() if filled.any() else -1
+    rows &= np.arange(len(rows)) <= top
+    if not rows.any():
+        raise PostError("no bridge above z = %.3g mm" % (z_min * 1e3))
+    vol = grid.volumes()[:, rows].sum(axis=1)
+    prof = np.array([bridge_records[st]["volume"][:, rows].sum(axis=1) / vol for st in steps])
+    a = grid.a_name
+    return {a: grid.a_centres, a + "_lo": grid.a_edges[:-1], a + "_hi": grid.a_edges[1:],
+            "distance_from_outer_wall": grid.a_edges[-1] - grid.a_centres,
+            "content": prof.mean(axis=0), "content_sd": prof.std(axis=0),
+            "n_snapshots": np.full(len(grid.a_centres), len(steps))}
 
 
 #: Order of the CSV columns; {a} is x (linear) or r (circular).
@@ -395,7 +509,7 @@ CSV_COLUMNS = ("window", "step_from", "step_to", "step_mean", "time_mean", "n_sn
                "n_bridge_snapshots", "{a}_lo", "{a}_hi", "{a}", "z_lo", "z_hi", "z", "bin_volume",
                "n_grains", "solid_fraction", "liquid_content", "liquid_per_solid", "n_bridges",
                "bridge_volume_mean", "bridge_liquid_content", "velocity", "omega", "gamma_dot",
-               "gamma_dot_{a}", "gamma_dot_z", "gamma_dot_per_disp")
+               "gamma_dot_{a}", "gamma_dot_z", "gamma_dot_coarse", "gamma_dot_per_disp")
 
 
 def results_table(grid, results, dt=None, wall_speed=None):
@@ -433,6 +547,7 @@ def results_table(grid, results, dt=None, wall_speed=None):
             cols[name].append(f[name].ravel())
         cols["gamma_dot_" + a].append(f["gamma_dot_a"].ravel())
         cols["gamma_dot_z"].append(f["gamma_dot_z"].ravel())
+        cols["gamma_dot_coarse"].append(f["gamma_dot_coarse"].ravel())
         cols["gamma_dot_per_disp"].append(
             f["gamma_dot"].ravel() / wall_speed if wall_speed else np.full(nrow, np.nan))
     return {k: np.concatenate(v) for k, v in cols.items()}
@@ -504,6 +619,9 @@ def build_parser():
     p.add_argument("--to-step", type=int, help="one window: last step")
     p.add_argument("--windows", metavar="A:B,C:D", help="several windows (inclusive step ranges)")
     p.add_argument("--n-windows", type=int, help="split the snapshots into N windows of equal count")
+    p.add_argument("--rate-refine", type=int, default=1,
+                   help="take |gamma_dot| from velocity bins N times finer in x or r, averaged "
+                        "back onto the bins (see above)")
     p.add_argument("--dt", type=float, help="timestep size [s] (adds time_mean)")
     p.add_argument("--wall-speed", type=float,
                    help="relative speed V of the two bottom halves [m/s] (linear) or of the rim at "
@@ -546,7 +664,8 @@ def settings_from_args(args):
         z_range=parse_range(args.z_range_mm, 1e-3, "--z-range-mm"),
         depth=args.depth_mm * 1e-3 if args.depth_mm else None, sector_angle=sector, axis=axis,
         windows=windows, n_windows=args.n_windows, liquid_column=args.liquid_column,
-        bridge_mapping=dumpio.parse_bridge_columns(args.bridge_columns), progress=args.progress)
+        bridge_mapping=dumpio.parse_bridge_columns(args.bridge_columns), progress=args.progress,
+        rate_refine=getattr(args, "rate_refine", 1) or 1)
 
 
 def main(argv=None):

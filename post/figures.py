@@ -1,34 +1,35 @@
 #!/usr/bin/env python3
-"""Figures of the paper's kind, one PNG per command.
+"""Figures of the paper's kind, one PNG per command. This module only draws: every
+number it plots comes from a table the pipeline (or bin_liquid.py) computed from a
+single read of the run's dumps; fig2b alone reads the one snapshot it shows.
 
-  figures.py fig3  --m2 GLOB [--m2 GLOB ...] --m1 GLOB [...] --out fig3.png
-      Circular cell: liquid content (bridge liquid per sample volume, %) vs
-      distance from the outer wall, bridges with contact point above z = 3.4 mm,
-      M2 vs M1 runs (each GLOB one run; several runs per model are averaged).
+  figures.py fig3  --m2 PROFILE.csv [...] --m1 PROFILE.csv [...] --out fig3.png
+      Circular cell: liquid content (bridge liquid per sample volume, %) vs distance
+      from the outer wall (profile.csv of each run, bin_liquid.radial_profile_table);
+      several runs per model: mean and standard deviation (error bars).
   figures.py fig4  --bins bins.csv --continuum continuum.csv --out fig4.png
-      Linear cell: Q_b vs x at several heights, simulation (symbols) and
-      continuum solution (lines).
+      Linear cell: Q_b vs x at several heights, simulation (symbols) and the
+      continuum's own prediction (lines): Q_b itself, or the fitted quantity q over
+      the initial window's bridge number density (nothing from the window compared).
   figures.py fig2b --bridges GLOB [--atoms GLOB] --geometry G --out fig2b.png
-      A thin slice through the cell (in y for linear, in phi for circular) with
-      the bridges drawn as segments from their contact point to the centres of
-      their two grains (markers if no atoms dump is given), line width and
-      brightness following the bridge volume.
-  figures.py trend --geometry G --run LABEL=GLOB [--run ...] --band-mm LO:HI
-                   --outside-mm LO:HI[,LO:HI] --out trend.png
-      Depletion vs shear: per bridge snapshot, the liquid content (bridge liquid
-      per volume) in the band over that outside it, and the same ratio of the
-      bridge numbers (the contact number), for each run (e.g. M2 and M1).
+      A thin slice through the cell with the bridges drawn as segments from their
+      contact point to the centres of their two grains, width and brightness
+      following the bridge volume; the slit marked at the run's own position.
+  figures.py trend --run LABEL=trend.csv [--run ...] --out trend.png
+      Band-to-outside ratios of bridge liquid and bridge number vs shear, per run.
+  figures.py cost  --profile LABEL=cost.csv [...] --out cost.png
+      Cost profile of the continuum fit: rms residual over the rms without transport vs C.
+  figures.py c-of-z --csv c_of_z.csv --out c_of_z.png
+      C fitted row by row vs height.
 Axes are in mm, volumes in mm^3.
 """
 
 import argparse
-import math
 import sys
 
 import numpy as np
 
 import dumpio
-from bin_liquid import sector_span
 from postutil import (PostError, add_progress_options, parse_range, read_csv, require_columns,
                       rows_of_window, run_main, select_window, write_csv)
 
@@ -40,95 +41,50 @@ def _pyplot():
     return plt
 
 
-def _read_last(patterns, mapping, n_last=1, from_step=None, progress=None):
-    """Bridge snapshots to average: all from ``from_step`` on, else the last ``n_last``.
-
-    The timesteps are scanned first so that only the selected snapshots are parsed.
-    """
-    if from_step is not None:
-        return list(dumpio.read_bridges(patterns, mapping, from_step=from_step, progress=progress))
-    steps = dumpio.list_timesteps(patterns)
-    chosen = set(steps[-max(1, n_last):])
-    return list(dumpio.read_bridges(patterns, mapping, want=lambda s: s in chosen, progress=progress))
-
-
 # ---------------------------------------------------------------- Fig. 3 ---
 
-def liquid_profile(snapshots, r_edges, z_min, z_top=None, sector=None, axis=(0.0, 0.0)):
-    """Bridge liquid per sample volume vs r for bridges with contact point z > z_min.
-
-    Per snapshot: sum of bridge volumes in each r bin (z_min < z < z_top) over
-    the bin volume (ring area x (z_top - z_min) x sector/2pi x 2pi); averaged over
-    snapshots. ``z_top`` defaults to the highest contact point, ``sector`` to
-    the angular span of the contact points. Returns (content array, z_top, sector).
-    """
-    if not snapshots:
-        raise PostError("no bridge snapshot selected")
-    all_z = np.concatenate([s.columns["z"] for s in snapshots])
-    if z_top is None:
-        z_top = float(all_z.max()) if len(all_z) else z_min
-    if z_top <= z_min:
-        raise PostError("no bridge above z = %.3g mm" % (z_min * 1e3))
-    if sector is None:
-        x = np.concatenate([s.columns["x"] for s in snapshots])
-        y = np.concatenate([s.columns["y"] for s in snapshots])
-        sector = sector_span(x, y, axis)
-        if sector > 1.9 * math.pi:
-            sector = 2 * math.pi
-    vol = 0.5 * sector * (r_edges[1:] ** 2 - r_edges[:-1] ** 2) * (z_top - z_min)
-    contents = []
-    for s in snapshots:
-        c = s.columns
-        r = np.hypot(c["x"] - axis[0], c["y"] - axis[1])
-        m = (c["z"] > z_min) & (c["z"] <= z_top)
-        liquid, _ = np.histogram(r[m], bins=r_edges, weights=c["volume"][m])
-        contents.append(liquid / vol)
-    return np.mean(contents, axis=0), z_top, sector
-
-
 def fig3(args):
-    """Liquid content vs distance from the outer wall, M2 vs M1 (circular cell)."""
-    r_edges = np.arange(args.r_inner_mm, args.r_outer_mm + 1e-9, args.bin_mm) * 1e-3
-    if len(r_edges) < 2:
-        raise PostError("--bin-mm larger than the r range")
-    r_c = 0.5 * (r_edges[1:] + r_edges[:-1])
-    distance_mm = (args.r_outer_mm * 1e-3 - r_c) * 1e3
-    sector = None if args.sector_angle in (None, "auto") else float(args.sector_angle)
-    z_top = args.z_top_mm * 1e-3 if args.z_top_mm else None
-    mapping = dumpio.parse_bridge_columns(args.bridge_columns)
+    """Liquid content vs distance from the outer wall, M2 vs M1 (circular cell), from the
+    runs' profile.csv (bin_liquid.radial_profile_table)."""
     sets = [("M2", args.label_m2, args.m2), ("M1", args.label_m1, args.m1)]
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
-    table = {"distance_from_outer_wall": distance_mm * 1e-3, "r": r_c}
+    table = {}
     style = {"M2": dict(color="C3", marker="o"), "M1": dict(color="C0", marker="s")}
     for key, label, runs in sets:
+        runs = [p for group in runs for p in (group if isinstance(group, list) else [group])]
         if not runs:
             continue
-        profiles = []
-        for run in runs:
-            snaps = _read_last(run, mapping, args.last, args.from_step, args.progress)
-            prof, _, _ = liquid_profile(snaps, r_edges, args.z_min_mm * 1e-3, z_top, sector)
-            profiles.append(prof)
+        profiles, dist = [], None
+        for path in runs:
+            t = read_csv(path)
+            require_columns(t, ["distance_from_outer_wall", "content"], path)
+            if dist is not None and len(t["content"]) != len(dist):
+                raise PostError("%s: another grid than %s" % (path, runs[0]))
+            dist = t["distance_from_outer_wall"] * 1e3
+            profiles.append(t["content"])
         profiles = np.array(profiles)
         mean = profiles.mean(axis=0)
         if args.normalize:
             scale = np.nanmean(mean)
-            profiles = profiles / scale
-            mean = mean / scale
-        y = mean if args.normalize else 100 * mean
-        ax.plot(distance_mm, y, "-", lw=1.5, ms=4, label="%s (%d run%s)" % (label, len(runs), "s" * (len(runs) > 1)),
-                **style[key])
-        if len(runs) > 1:
-            sd = profiles.std(axis=0) * (1 if args.normalize else 100)
-            ax.fill_between(distance_mm, y - sd, y + sd, color=style[key]["color"], alpha=0.2, lw=0)
+            profiles, mean = profiles / scale, mean / scale
+        f = 1 if args.normalize else 100
+        sd = profiles.std(axis=0, ddof=1) * f if len(runs) > 1 else None
+        ax.errorbar(dist, mean * f, yerr=sd, fmt="-", lw=1.5, ms=4, capsize=2,
+                    label="%s (%d run%s%s)" % (label, len(runs), "s" * (len(runs) > 1),
+                                                 ", mean and sd" if len(runs) > 1 else ""), **style[key])
+        table["distance_from_outer_wall"] = dist * 1e-3
         table["content_" + key] = mean
+    if not table:
+        raise PostError("fig3 needs --m2 and/or --m1 profile CSVs")
     ax.axvline(args.r_outer_mm - args.r_slit_mm, color="0.5", ls="--", lw=1)
-    ax.text(args.r_outer_mm - args.r_slit_mm, ax.get_ylim()[1], " slit", va="top", color="0.4", fontsize=9)
+    ax.text(args.r_outer_mm - args.r_slit_mm, ax.get_ylim()[1], " slit (R = %g mm)" % args.r_slit_mm,
+            va="top", color="0.4", fontsize=9)
     ax.set_xlabel("distance from the outer wall [mm]")
     ax.set_ylabel("liquid content (normalised)" if args.normalize else "liquid content [% of sample volume]")
-    ax.set_title("bridges above z = %.1f mm" % args.z_min_mm)
+    ax.set_title(args.title or "bridge liquid per sample volume")
     ax.set_xlim(0, args.r_outer_mm - args.r_inner_mm)
-    ax.legend()
+    ax.legend(fontsize=8)
     fig.savefig(args.out, dpi=args.dpi)
     plt.close(fig)
     if args.csv:
@@ -147,19 +103,23 @@ def _nearest_rows(zs_available, wanted):
     return out
 
 
-def _to_bridge_volume(bins, window, quantity, cont, col):
-    """Continuum values cont[col] of field ``quantity`` as mean bridge volumes:
-    q * Q_b / q_sim of the same bin in ``window`` (NaN where q_sim is 0 or missing)."""
+def bridge_density(bins, window):
+    """Bridges per unit volume of each bin in ``window``: {(x, z) key: n_bridges / bin_volume}."""
     rows = rows_of_window(bins, window)
-    key = {(round(float(x) * 1e7), round(float(z) * 1e7)): k for k, (x, z) in enumerate(zip(rows["x"], rows["z"]))}
-    out = np.full(len(cont[col]), np.nan)
-    for k, (x, z) in enumerate(zip(cont["x"], cont["z"])):
-        j = key.get((round(float(x) * 1e7), round(float(z) * 1e7)))
-        if j is None:
-            continue
-        q_sim = rows[quantity][j]
-        if np.isfinite(q_sim) and q_sim > 0:
-            out[k] = cont[col][k] * rows["bridge_volume_mean"][j] / q_sim
+    with np.errstate(invalid="ignore", divide="ignore"):
+        nb = rows["n_bridges"] / rows["bin_volume"]
+    return {(round(float(x) * 1e7), round(float(z) * 1e7)): v for x, z, v in zip(rows["x"], rows["z"], nb)}
+
+
+def to_bridge_volume(values, xs, zs, density):
+    """The continuum's q as a mean bridge volume: q / (bridge number density), the density
+    of the initial window (the continuum has no bridge number of its own; the equation
+    assumes it varies little, doc/physics.md section 3). NaN where the density is 0."""
+    out = np.full(len(values), np.nan)
+    for k, (x, z) in enumerate(zip(xs, zs)):
+        d = density.get((round(float(x) * 1e7), round(float(z) * 1e7)))
+        if d is not None and np.isfinite(d) and d > 0:
+            out[k] = values[k] / d
     return out
 
 
@@ -172,13 +132,19 @@ def fig4(args):
     cont = read_csv(args.continuum) if args.continuum else None
     if cont is not None:
         require_columns(cont, ["x", "z", "q_end"], args.continuum)
+        if "window" in cont:  # one block per target window: the one shown
+            have = np.unique(cont["window"].astype(int))
+            if w not in have:
+                raise PostError("%s: no solution for window %d (have %s)" % (args.continuum, w, have))
+            m = cont["window"].astype(int) == w
+            cont = {k: v[m] for k, v in cont.items()}
         if args.continuum_quantity != "bridge_volume_mean":
-            require_columns(bins, [args.continuum_quantity], args.bins)
+            require_columns(bins, ["n_bridges", "bin_volume"], args.bins)
+            dens = bridge_density(bins, select_window(bins, "first", args.bins))
             cont = dict(cont)
-            cont["q_end"] = _to_bridge_volume(bins, w, args.continuum_quantity, cont, "q_end")
-            if "q0" in cont:
-                cont["q0"] = _to_bridge_volume(bins, select_window(bins, "first", args.bins),
-                                               args.continuum_quantity, cont, "q0")
+            for col in ("q_end", "q0"):
+                if col in cont:
+                    cont[col] = to_bridge_volume(cont[col], cont["x"], cont["z"], dens)
     zs = np.unique(rows["z"])
     if cont is not None:
         zs = np.unique(cont["z"])
@@ -212,13 +178,13 @@ def fig4(args):
                 ax.plot(cont["x"][mc][xo] * 1e3, cont["q0"][mc][xo] * scale, ":", lw=1, color=c)
     ax.set_xlabel("x [mm]")
     ax.set_ylabel(ylabel)
-    note = "symbols: simulation (window %d)" % w + (";\nlines: continuum" if cont is not None else "")
-    if cont is not None and args.continuum_quantity != "bridge_volume_mean":
-        note += " of %s, shown as $Q_b$" % args.continuum_quantity.replace("_", " ")
+    note = "symbols: simulation" + (" (%s)" % args.label if args.label else " (window %d)" % w)
+    if cont is not None:
+        note += ";\nlines: continuum" + (r" at $C$ = %.4g mm$^2$" % args.c_mm2 if args.c_mm2 is not None else "")
+        if args.continuum_quantity != "bridge_volume_mean":
+            note += ", %s / initial bridge density" % args.continuum_quantity.replace("_", " ")
     if args.initial and cont is not None:
-        note += "; dotted: initial"
-    if args.c_mm2 is not None:
-        note += r"; $C$ = %.4g mm$^2$" % args.c_mm2
+        note += "; dotted: t = 0"
     ax.set_title(note, fontsize=9)
     ax.legend(fontsize=8, ncol=2)
     fig.savefig(args.out, dpi=args.dpi)
@@ -227,14 +193,8 @@ def fig4(args):
 
 # ----------------------------------------------------------------- trend ---
 
-def _region_mask(a, ranges):
-    m = np.zeros(len(a), dtype=bool)
-    for lo, hi in ranges:
-        m |= (a >= lo) & (a < hi)
-    return m
-
-
-def _parse_ranges(text, name):
+def parse_ranges(text, name):
+    """'LO:HI[,LO:HI]' in mm -> [(lo, hi)] in m."""
     ranges = []
     for part in text.split(","):
         lo, hi = parse_range(part, 1e-3, name)
@@ -244,75 +204,73 @@ def _parse_ranges(text, name):
     return ranges
 
 
-def band_ratios(snapshot, geometry, band, outside, z_min, axis=(0.0, 0.0)):
-    """(liquid ratio, bridge-number ratio) of one bridge snapshot: bridge liquid per unit
-    a-length in the band ranges over that outside them (contact points with z > z_min;
-    a = x or r, per unit a-length weighted by r for the circular cell), and the same
-    for the number of bridges. Both are 1 for a uniform cell."""
-    c = snapshot.columns
-    a = c["x"] if geometry == "linear" else np.hypot(c["x"] - axis[0], c["y"] - axis[1])
-    up = c["z"] > z_min
-
-    def measure(ranges):
-        if geometry == "linear":
-            return sum(hi - lo for lo, hi in ranges)
-        return sum(0.5 * (hi * hi - lo * lo) for lo, hi in ranges)
-
-    mb, mo = up & _region_mask(a, band), up & _region_mask(a, outside)
-    if not mb.any() or not mo.any():
-        return math.nan, math.nan
-    lb, lo_ = c["volume"][mb].sum() / measure(band), c["volume"][mo].sum() / measure(outside)
-    nb, no = mb.sum() / measure(band), mo.sum() / measure(outside)
-    return float(lb / lo_) if lo_ > 0 else math.nan, float(nb / no)
-
-
 def trend(args):
-    """Band-to-outside ratios of liquid content and bridge number vs shear, per run."""
-    band = _parse_ranges(args.band_mm, "--band-mm")
-    outside = _parse_ranges(args.outside_mm, "--outside-mm")
-    axis = tuple(float(v) * 1e-3 for v in args.axis_mm.split(","))
-    mapping = dumpio.parse_bridge_columns(args.bridge_columns)
-    runs = []
-    for spec in args.run:
-        if "=" not in spec:
-            raise PostError("--run %r: expected LABEL=GLOB" % spec)
-        label, pattern = spec.split("=", 1)
-        runs.append((label, pattern))
+    """Band-to-outside ratios of bridge liquid and bridge number vs shear, per run (trend.csv)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
-    table = {"run": [], "step": [], "shear": [], "liquid_ratio": [], "bridge_ratio": []}
-    for k, (label, pattern) in enumerate(runs):
-        rows = []
-        for snap in dumpio.read_bridges([pattern], mapping, progress=args.progress):
-            lr, br = band_ratios(snap, args.geometry, band, outside, args.z_min_mm * 1e-3, axis)
-            rows.append((snap.timestep, lr, br))
-        if not rows:
-            raise PostError("--run %s: no bridge snapshot in %s" % (label, pattern))
-        rows.sort()
-        steps = np.array([r[0] for r in rows], dtype=float)
-        shear = (steps - steps[0]) * args.shear_per_step
-        lr = np.array([r[1] for r in rows])
-        br = np.array([r[2] for r in rows])
+    for k, spec in enumerate(args.run):
+        if "=" not in spec:
+            raise PostError("--run %r: expected LABEL=trend.csv" % spec)
+        label, path = spec.split("=", 1)
+        t = read_csv(path)
+        require_columns(t, ["shear", "liquid_ratio", "bridge_ratio"], path)
         color = "C%d" % (3 if k == 0 else k - 1)
-        ax.plot(shear, lr, "o-", ms=3, lw=1.4, color=color, label="%s: liquid content" % label)
-        ax.plot(shear, br, "--", lw=1.2, color=color, label="%s: bridge number" % label)
-        for j in range(len(rows)):
-            table["run"].append(k)
-            table["step"].append(steps[j])
-            table["shear"].append(shear[j])
-            table["liquid_ratio"].append(lr[j])
-            table["bridge_ratio"].append(br[j])
+        ax.plot(t["shear"], t["liquid_ratio"], "o-", ms=3, lw=1.4, color=color,
+                label="%s: bridge liquid" % label)
+        ax.plot(t["shear"], t["bridge_ratio"], "--", lw=1.2, color=color, label="%s: bridge number" % label)
     ax.axhline(1.0, color="0.6", lw=0.8)
     ax.set_xlabel(args.shear_label)
-    ax.set_ylabel("band / outside")
-    ax.set_title("band %s mm vs %s mm, bridges above z = %.1f mm"
-                 % (args.band_mm, args.outside_mm, args.z_min_mm), fontsize=9)
+    ax.set_ylabel("band / outside (per volume)")
+    ax.set_title(args.title or "band over outside", fontsize=9)
     ax.legend(fontsize=8)
     fig.savefig(args.out, dpi=args.dpi)
     plt.close(fig)
-    if args.csv:
-        write_csv(args.csv, {k: np.array(v, dtype=float) for k, v in table.items()})
-    return table
+
+
+# ----------------------------------------------------------- cost, C(z) ---
+
+def cost(args):
+    """Cost profiles of continuum fits: rms residual / rms without transport vs C."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
+    for k, spec in enumerate(args.profile):
+        if "=" not in spec:
+            raise PostError("--profile %r: expected LABEL=cost.csv" % spec)
+        label, path = spec.split("=", 1)
+        t = read_csv(path)
+        require_columns(t, ["C_mm2", "relative_rms_residual"], path)
+        y = t["relative_rms_residual"]
+        j = int(np.nanargmin(y))
+        ax.semilogx(t["C_mm2"], y, "-", color="C%d" % k, lw=1.5,
+                    label=r"%s: min %.3g at $C$ = %.3g mm$^2$" % (label, y[j], t["C_mm2"][j]))
+    ax.axvline(args.paper_c_mm2, color="0.5", ls=":", lw=1)
+    ax.text(args.paper_c_mm2, ax.get_ylim()[1], " paper", va="top", color="0.4", fontsize=8)
+    ax.axhline(1.0, color="0.7", lw=0.8)
+    ax.set_xlabel(r"$C$ [mm$^2$]")
+    ax.set_ylabel("rms residual / rms without transport")
+    ax.set_title(args.title or "cost profile of the continuum fit", fontsize=9)
+    ax.legend(fontsize=8)
+    fig.savefig(args.out, dpi=args.dpi)
+    plt.close(fig)
+
+
+def c_of_z_figure(args):
+    """C fitted row by row vs height."""
+    t = read_csv(args.csv)
+    require_columns(t, ["z", "C_mm2"], args.csv)
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.0, 4.0), constrained_layout=True)
+    edge = t["at_range_edge"] > 0 if "at_range_edge" in t else np.zeros(len(t["z"]), bool)
+    ax.semilogy(t["z"][~edge] * 1e3, t["C_mm2"][~edge], "o-", color="C0", label="fitted")
+    if edge.any():
+        ax.semilogy(t["z"][edge] * 1e3, t["C_mm2"][edge], "x", color="C3", label="at the search range edge")
+    ax.axhline(args.paper_c_mm2, color="0.5", ls=":", label="paper (%g mm$^2$)" % args.paper_c_mm2)
+    ax.set_xlabel("z [mm]")
+    ax.set_ylabel(r"$C$ [mm$^2$]")
+    ax.set_title(args.title or "C row by row", fontsize=9)
+    ax.legend(fontsize=8)
+    fig.savefig(args.out, dpi=args.dpi)
+    plt.close(fig)
 
 
 # --------------------------------------------------------------- Fig. 2b ---
@@ -442,14 +400,15 @@ def fig2b(args):
     fig.colorbar(sm, ax=ax, label=r"bridge volume [mm$^3$]", shrink=0.9, pad=0.01)
     if args.slit_mm is not None:
         ax.axvline(args.slit_mm, color="0.6", ls="--", lw=0.8)
+        ax.text(args.slit_mm, z_hi * 1e3, " slit", color="0.7", fontsize=8, va="top")
     ax.set_xlim(a_lo * 1e3, a_hi * 1e3)
     ax.set_ylim(z_lo * 1e3, z_hi * 1e3)
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]" if args.geometry == "linear" else "r [mm]")
     ax.set_ylabel("z [mm]")
     thin = "y" if args.geometry == "linear" else r"$r\,\phi$"
-    ax.set_title("step %d: %d bridges in a %.1f mm slice in %s%s"
-                 % (bsnap.timestep, len(vol), args.slab_mm, thin,
+    ax.set_title("%sstep %d: %d bridges in a %.1f mm slice in %s%s"
+                 % (args.label + ", " if args.label else "", bsnap.timestep, len(vol), args.slab_mm, thin,
                     "" if args.atoms else " (contact points only)"), fontsize=10)
     fig.savefig(args.out, dpi=args.dpi, facecolor="white")
     plt.close(fig)
@@ -459,81 +418,85 @@ def fig2b(args):
 # ------------------------------------------------------------------ CLI ---
 
 def build_parser():
+    fmt = argparse.ArgumentDefaultsHelpFormatter
     p = argparse.ArgumentParser(
-        prog="figures.py",
-        description="Figures of the paper's kind (PNG): fig3 (circular cell, liquid content vs "
-                    "distance from the outer wall, M2 vs M1), fig4 (linear cell, Q_b vs x at "
-                    "several z, simulation vs continuum), fig2b (slice with the bridge network).")
-    sub = p.add_subparsers(dest="figure", required=True, metavar="{fig3,fig4,fig2b,trend}")
+        prog="figures.py", formatter_class=fmt,
+        description="Figures of the paper's kind (PNG), drawn from the tables of the pipeline: fig3 "
+                    "(circular cell, liquid content vs distance from the outer wall, M2 vs M1), fig4 "
+                    "(linear cell, Q_b vs x at several z, simulation vs continuum), fig2b (slice with "
+                    "the bridge network), trend, cost, c-of-z.")
+    sub = p.add_subparsers(dest="figure", required=True, metavar="{fig3,fig4,fig2b,trend,cost,c-of-z}")
 
-    f3 = sub.add_parser("fig3", help="liquid content vs distance from the outer wall (circular)")
-    f3.add_argument("--m2", action="append", nargs="+", default=[], metavar="GLOB",
-                    help="bridge dumps (files or globs) of one M2 run; repeat --m2 for more runs")
-    f3.add_argument("--m1", action="append", nargs="+", default=[], metavar="GLOB",
-                    help="bridge dumps (files or globs) of one M1 run; repeat --m1 for more runs")
-    f3.add_argument("--label-m2", default="Simulation M2")
-    f3.add_argument("--label-m1", default="Simulation M1")
-    f3.add_argument("--last", type=int, default=1, help="average the last N snapshots of each run (1)")
-    f3.add_argument("--from-step", type=int, help="average all snapshots from this step on")
-    f3.add_argument("--z-min-mm", type=float, default=3.4, help="bridges above this height [mm] (3.4)")
-    f3.add_argument("--z-top-mm", type=float, help="top of the sample [mm] (default: highest bridge)")
-    f3.add_argument("--r-inner-mm", type=float, default=100.0)
-    f3.add_argument("--r-outer-mm", type=float, default=180.0)
-    f3.add_argument("--r-slit-mm", type=float, default=150.0)
-    f3.add_argument("--bin-mm", type=float, default=2.0, help="radial bin size [mm] (2)")
-    f3.add_argument("--sector-angle", default="auto", help="sector angle [rad] or auto")
+    f3 = sub.add_parser("fig3", formatter_class=fmt,
+                        help="liquid content vs distance from the outer wall (circular)")
+    f3.add_argument("--m2", action="append", nargs="+", default=[], metavar="CSV",
+                    help="profile.csv of M2 runs (pipeline); repeat or list several for a mean and sd")
+    f3.add_argument("--m1", action="append", nargs="+", default=[], metavar="CSV",
+                    help="profile.csv of M1 runs")
+    f3.add_argument("--label-m2", default="Simulation M2", help="legend of the M2 runs")
+    f3.add_argument("--label-m1", default="Simulation M1", help="legend of the M1 runs")
+    f3.add_argument("--r-inner-mm", type=float, default=100.0, help="inner wall radius [mm]")
+    f3.add_argument("--r-outer-mm", type=float, default=180.0, help="outer wall radius [mm]")
+    f3.add_argument("--r-slit-mm", type=float, default=150.0, help="slit radius [mm]")
     f3.add_argument("--normalize", action="store_true", help="divide each profile by its mean")
-    f3.add_argument("--csv", help="also write the profiles as CSV")
+    f3.add_argument("--title", help="figure title")
+    f3.add_argument("--csv", help="also write the drawn profiles as CSV")
 
-    f4 = sub.add_parser("fig4", help="Q_b vs x at several z, simulation and continuum (linear)")
+    f4 = sub.add_parser("fig4", formatter_class=fmt,
+                        help="Q_b vs x at several z, simulation and continuum (linear)")
     f4.add_argument("--bins", required=True, help="CSV of bin_liquid.py")
-    f4.add_argument("--continuum", help="CSV of liquid-continuum (x, z, q0, q_end)")
-    f4.add_argument("--window", default="last", help="simulation window (last)")
+    f4.add_argument("--continuum", help="CSV of liquid-continuum (window, x, z, q0, q_end)")
+    f4.add_argument("--window", default="last", help="simulation window")
+    f4.add_argument("--label", help="what the symbols are, e.g. 'run A, 6.1-8 m of shear'")
     f4.add_argument("--z-mm", help="heights [mm], comma separated (default: 5 spread over the grid)")
     f4.add_argument("--normalize", action="store_true", help="divide by the initial mean Q_b")
     f4.add_argument("--initial", action="store_true", help="also draw the initial Q (dotted)")
-    f4.add_argument("--c-mm2", type=float, help="C to quote in the title [mm^2]")
+    f4.add_argument("--c-mm2", type=float, help="C of the continuum lines, for the title [mm^2]")
     f4.add_argument("--continuum-quantity", default="bridge_volume_mean",
-                    help="bins.csv column the continuum was solved for (bridge_volume_mean); any "
-                         "other (e.g. bridge_liquid_content) is drawn as Q_b = q * (Q_b / q) of the "
-                         "bin in the shown window (q_end) and in the first window (q0)")
+                    help="bins.csv column the continuum was solved for; any other than "
+                         "bridge_volume_mean is drawn as Q_b = q / (bridge number density of the "
+                         "initial window)")
 
-    f2 = sub.add_parser("fig2b", help="slice through the cell with the bridge network")
-    f2.add_argument("--bridges", nargs="+", required=True, metavar="DUMP")
+    f2 = sub.add_parser("fig2b", formatter_class=fmt, help="slice through the cell with the bridge network")
+    f2.add_argument("--bridges", nargs="+", required=True, metavar="DUMP", help="bridge dumps")
     f2.add_argument("--atoms", nargs="+", metavar="DUMP",
                     help="atoms dumps: segments to the grain centres (else markers)")
-    f2.add_argument("--geometry", choices=("linear", "circular"), required=True)
+    f2.add_argument("--geometry", choices=("linear", "circular"), required=True, help="cell")
     f2.add_argument("--step", type=int, help="snapshot (default: the last)")
-    f2.add_argument("--slab-mm", type=float, default=2.0, help="slice thickness [mm] (2)")
-    f2.add_argument("--slab-center-mm", type=float, help="linear: y of the slice [mm] (box middle)")
-    f2.add_argument("--phi-center", type=float, help="circular: phi of the slice [rad] (mean)")
+    f2.add_argument("--slab-mm", type=float, default=2.0, help="slice thickness [mm]")
+    f2.add_argument("--slab-center-mm", type=float, help="linear: y of the slice [mm] (default: box middle)")
+    f2.add_argument("--phi-center", type=float, help="circular: phi of the slice [rad] (default: mean)")
     f2.add_argument("--axis-mm", default="0,0", help="circular: axis position X,Y [mm]")
     f2.add_argument("--slit-mm", type=float, help="draw the slit at this x or r [mm]")
+    f2.add_argument("--label", help="run name for the title")
     f2.add_argument("--grains", action="store_true", help="outline the grains of the slice")
     f2.add_argument("--max-linewidth", type=float, default=2.5, help="line width of a large bridge [pt]")
     f2.add_argument("--max-segment-mm", type=float, default=2.5,
                     help="longer projected segments are drawn as markers (periodic images) [mm]")
+    f2.add_argument("--bridge-columns", help="bridge column mapping (see bin_liquid.py)")
+    add_progress_options(f2)
 
-    ft = sub.add_parser("trend", help="band/outside ratios of liquid and bridge number vs shear")
-    ft.add_argument("--geometry", choices=("linear", "circular"), required=True)
-    ft.add_argument("--run", action="append", required=True, metavar="LABEL=GLOB",
-                    help="one run's bridge dumps (repeat: e.g. M2=... M1=...)")
-    ft.add_argument("--band-mm", required=True, metavar="LO:HI", help="x or r range(s) of the band [mm]")
-    ft.add_argument("--outside-mm", required=True, metavar="LO:HI[,LO:HI]",
-                    help="x or r range(s) outside the band [mm]")
-    ft.add_argument("--z-min-mm", type=float, default=3.4, help="bridges above this z [mm] (3.4)")
-    ft.add_argument("--axis-mm", default="0,0", help="circular: axis position X,Y [mm]")
-    ft.add_argument("--shear-per-step", type=float, default=1.0,
-                    help="shear per timestep for the x axis, e.g. dt/period (turns) or dt*V (m) (1: steps)")
-    ft.add_argument("--shear-label", default="timesteps since the first snapshot", help="x axis label")
-    ft.add_argument("--csv", help="also write the ratios as CSV")
+    ft = sub.add_parser("trend", formatter_class=fmt,
+                        help="band/outside ratios of bridge liquid and number vs shear")
+    ft.add_argument("--run", action="append", required=True, metavar="LABEL=CSV",
+                    help="one run's trend.csv (pipeline); repeat: e.g. M2=... M1=...")
+    ft.add_argument("--shear-label", default="shear", help="x axis label, with its unit")
+    ft.add_argument("--title", help="figure title")
 
-    for sp_ in (f3, f4, f2, ft):
+    fc = sub.add_parser("cost", formatter_class=fmt, help="cost profile of a continuum fit")
+    fc.add_argument("--profile", action="append", required=True, metavar="LABEL=CSV",
+                    help="liquid-continuum --profile output; repeat for several fits")
+    fc.add_argument("--paper-c-mm2", type=float, default=0.0675, help="mark this C [mm^2]")
+    fc.add_argument("--title", help="figure title")
+
+    fz = sub.add_parser("c-of-z", formatter_class=fmt, help="C fitted row by row vs height")
+    fz.add_argument("--csv", required=True, help="c_of_z_<quantity>.csv of the pipeline")
+    fz.add_argument("--paper-c-mm2", type=float, default=0.0675, help="mark this C [mm^2]")
+    fz.add_argument("--title", help="figure title")
+
+    for sp_ in (f3, f4, f2, ft, fc, fz):
         sp_.add_argument("--out", required=True, help="output PNG")
-        sp_.add_argument("--dpi", type=int, default=150)
-        if sp_ is not f4:
-            sp_.add_argument("--bridge-columns", help="bridge column mapping (see bin_liquid.py)")
-            add_progress_options(sp_)
+        sp_.add_argument("--dpi", type=int, default=150, help="resolution of the PNG")
     return p
 
 
@@ -542,12 +505,16 @@ def run(argv=None):
     args = build_parser().parse_args(argv)
     if args.figure == "fig3":
         if not args.m2 and not args.m1:
-            raise PostError("fig3 needs --m2 and/or --m1 bridge dumps")
+            raise PostError("fig3 needs --m2 and/or --m1 profile CSVs")
         fig3(args)
     elif args.figure == "fig4":
         fig4(args)
     elif args.figure == "trend":
         trend(args)
+    elif args.figure == "cost":
+        cost(args)
+    elif args.figure == "c-of-z":
+        c_of_z_figure(args)
     else:
         fig2b(args)
     return args

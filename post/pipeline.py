@@ -1,27 +1,28 @@
 #!/usr/bin/env python3
-"""Post-process one run folder: binning, shear band, continuum fit of C, figures, summary.
+"""Post-process one run folder: binning, shear band, continuum fits of C, figures, summary.
 
-Given a run folder with the atoms and bridges dumps and the LIGGGHTS log:
-  1. bin_liquid   -> bins.csv, bins.png (N windows of equal snapshot count)
+The run's settings (geometry, slit, timestep, shear per step, fix ID, dump and log
+names) come from the run.json the deck wrote into the folder; options override.
+Steps:
+  1. bin_liquid   -> bins.csv, bins.png: the first snapshot alone (the state at the
+                     start of the shear, t = 0: the continuum's initial condition),
+                     the others in N-1 windows of equal snapshot count; |gamma_dot|
+                     from velocity bins of --rate-bin-mm width in x; per-snapshot
+                     band ratios (trend.csv) and, circular, the radial liquid profile
+                     (profile.csv) from the same single read of the dumps
   2. shear_band   -> band.csv, band.png (last window)
-  3. continuum    -> continuum.csv, continuum.json: C fitted so that the solution
-                     from the first window's field q, with |gamma_dot| averaged over
-                     the windows, matches the last window's q after the time between
-                     the two windows' mean steps. q = --fit-quantity: by default the
-                     bridge liquid per unit volume (bridge_liquid_content), the
-                     quantity the paper's discrete balance conserves (its Q^i; the
-                     drive B^i Q_b^i with B ~ |gamma_dot| n_b is |gamma_dot| q); Q_b
-                     itself falls everywhere while new contacts add bridges, which a
-                     conservative equation cannot follow
-  4. figures      -> fig4.png (linear) or fig3.png (circular), fig2b.png
-  5. summary      -> printed and summary.json:
-       depletion   1 - <Q_b(x_c) / (Q_b(x_c - e W) + Q_b(x_c + e W))/2>_z over the
-                   heights z >= --depletion-z-min-mm of the last window (e = --edge-factor,
-                   x_c and W from the erf fit at that height, Q_b linearly interpolated in x)
-       C           the fitted transport coefficient [mm^2] (paper: 0.0675 mm^2)
-       conservation  from the log's thermo columns f_<ID>[1] (total liquid) and f_<ID>[7]
-                   (relative change since the start): max |f[7]|, final f[7], and
-                   (f[1]_last - f[1]_first)/f[1]_first
+  3. continuum    -> liquid-continuum (C++) fits C to every window after the first at
+                     once (each at its own time, the rate averaged over the sheared
+                     time up to it), on the cells that hold grains in every window,
+                     comparing with the simulation at z >= --fit-z-min-mm. Fitted to
+                     the bridge liquid per volume (conserved) and to Q_b (the paper's
+                     definition), each with its cost profile (cost_<q>.csv, cost.png);
+                     C(z) row by row (c_of_z.csv, c_of_z.png)
+  4. figures      -> fig4.png (linear; the continuum's own Q_b: the fitted q over the
+                     initial window's bridge number density) or fig3.png (circular),
+                     fig2b.png, trend.png
+  5. summary      -> printed and summary.json (depletion, both C, conservation and
+                     the bridge count at the start and the end from the fix's output)
 """
 
 import argparse
@@ -29,7 +30,6 @@ import glob
 import json
 import math
 import os
-import re
 import sys
 
 import numpy as np
@@ -38,118 +38,16 @@ import bin_liquid
 import continuum
 import dumpio
 import shear_band
-from postutil import PostError, add_progress_options, rows_of_window, run_main, write_csv
-
-
-# ------------------------------------------------------------------- log ---
-
-def read_thermo_blocks(path):
-    """Thermo blocks of a LIGGGHTS/LAMMPS log: list of (column names, 2-d array).
-
-    A block starts at a header line whose first word is ``Step`` and ends at
-    ``Loop time`` (or a line that is not a row of numbers of the right length,
-    e.g. a WARNING, which is skipped).
-    """
-    blocks = []
-    names, rows = None, []
-    with open(path, errors="replace") as fh:
-        for line in fh:
-            tokens = line.split()
-            if not tokens:
-                continue
-            if tokens[0] == "Step" and len(tokens) > 1:
-                if names and rows:
-                    blocks.append((names, np.array(rows)))
-                names, rows = tokens, []
-                continue
-            if names is None:
-                continue
-            if line.startswith("Loop time"):
-                if rows:
-                    blocks.append((names, np.array(rows)))
-                names, rows = None, []
-                continue
-            if len(tokens) == len(names):
-                try:
-                    rows.append([float(t) for t in tokens])
-                except ValueError:
-                    pass
-    if names and rows:
-        blocks.append((names, np.array(rows)))
-    return blocks
-
-
-def untruncated_names(names):
-    """LIGGGHTS 3.8 heads a thermo column f_ID[k] with at most 8 characters
-    of 'ID[k]' and no prefix (f_liquid[1] -> liquid[1): read such a name,
-    one with a bracket but no c_/f_/v_ prefix, as f_ID[k]."""
-    out = []
-    for n in names:
-        m = re.fullmatch(r"([A-Za-z]\w*)\[(\d+)\]?", n)
-        if m and not n.startswith(("c_", "f_", "v_")):
-            n = "f_%s[%s]" % (m.group(1), m.group(2))
-        out.append(n)
-    return out
-
-
-def liquid_conservation(path, fix_id=None):
-    """Conservation numbers of fix liquid/bridge from a log.
-
-    Finds the columns f_<ID>[1] and f_<ID>[7] by header name (ID = ``fix_id``,
-    else ``liquid``, else the only f_X that has both). Returns a dict with
-    fix_id, rows, total_first, total_last, relative_change_total,
-    max_abs_relative_change (max |f[7]|) and final_relative_change.
-    """
-    blocks = [(untruncated_names(names), arr) for names, arr in read_thermo_blocks(path)]
-    if not blocks:
-        raise PostError("%s: no thermo block (no header line starting with 'Step')" % path)
-    candidates = set()
-    for names, _ in blocks:
-        for n in names:
-            m = re.fullmatch(r"f_(.+)\[7\]", n)
-            if m and "f_%s[1]" % m.group(1) in names:
-                candidates.add(m.group(1))
-    if fix_id is None:
-        if "liquid" in candidates:
-            fix_id = "liquid"
-        elif len(candidates) == 1:
-            fix_id = candidates.pop()
-        else:
-            raise PostError("%s: cannot tell the liquid fix (%s); give --liquid-fix ID"
-                            % (path, "candidates: " + ", ".join(sorted(candidates)) if candidates
-                               else "no f_ID[1] and f_ID[7] columns"))
-    c1, c7 = "f_%s[1]" % fix_id, "f_%s[7]" % fix_id
-    tot, rel = [], []
-    for names, arr in blocks:
-        if c1 in names and c7 in names:
-            tot.append(arr[:, names.index(c1)])
-            rel.append(arr[:, names.index(c7)])
-    if not tot:
-        raise PostError("%s: no thermo block has the columns %s and %s" % (path, c1, c7))
-    tot, rel = np.concatenate(tot), np.concatenate(rel)
-    return {"fix_id": fix_id, "rows": int(len(tot)), "total_first": float(tot[0]),
-            "total_last": float(tot[-1]),
-            "relative_change_total": float((tot[-1] - tot[0]) / tot[0]) if tot[0] else math.nan,
-            "max_abs_relative_change": float(np.max(np.abs(rel))),
-            "final_relative_change": float(rel[-1])}
-
-
-def timestep_from_log(path):
-    """The last ``timestep X`` command echoed in a log, or None."""
-    dt = None
-    with open(path, errors="replace") as fh:
-        for line in fh:
-            m = re.match(r"\s*timestep\s+([-+0-9.eE]+)\s*(#.*)?$", line)
-            if m:
-                try:
-                    dt = float(m.group(1))
-                except ValueError:
-                    pass
-    return dt
-
+from postutil import (PostError, add_progress_options, progress_iter, rows_of_window, run_main,
+                      write_csv)
+from runinfo import (liquid_conservation, read_run_settings, read_thermo_blocks,  # noqa: F401
+                     timestep_from_log, untruncated_names)
 
 #: bins.csv columns the continuum equation can be fitted to (see --fit-quantity).
-FIT_QUANTITIES = ("bridge_liquid_content", "liquid_content", "bridge_volume_mean")
+FIT_QUANTITIES = ("bridge_liquid_content", "bridge_volume_mean", "liquid_content")
+QUANTITY_WORDS = {"bridge_liquid_content": "bridge liquid per volume",
+                  "bridge_volume_mean": "Q_b (mean bridge volume)",
+                  "liquid_content": "liquid per volume (by grain centre)"}
 
 # ------------------------------------------------------------- depletion ---
 
@@ -185,68 +83,7 @@ def depletion(rows, zs, fits, geometry, z_min, edge_factor=2.0, column="bridge_v
     return 1.0 - float(np.mean([r for _, r in per_z])), per_z
 
 
-# -------------------------------------------------------------- pipeline ---
-
-def _problem(args, table, bins_csv, duration, target_window="last"):
-    """The continuum problem of the pipeline's domain and --fit-quantity (Python solver)."""
-    return continuum.problem_from_table(
-        table, bins_csv, q_column=args.fit_quantity, target_window=target_window, duration=duration,
-        z_min=args.z_min_mm * 1e-3, z_max=args.z_max_mm * 1e-3 if args.z_max_mm is not None else math.inf)
-
-
-def _solver_args(args, bins_csv, duration):
-    """liquid-continuum options shared by every solve of the pipeline."""
-    return (["--input", bins_csv, "--q-column", args.fit_quantity, "--duration", repr(duration),
-             "--z-min-mm", args.z_min_mm, "--steps", args.steps]
-            + (["--z-max-mm", args.z_max_mm] if args.z_max_mm is not None else []))
-
-
-def _c_range(args):
-    return tuple(float(v) for v in args.C_range_mm2.split(":"))
-
-
-def _fit_all_windows(args, table, bins_csv, results, dt):
-    """C fitted to every window after the first at once (Python solver): each window's
-    q against the solution at its mean step. Returns (C [m^2], per-window list)."""
-    t0 = np.mean(results[0].steps)
-    problems = [_problem(args, table, bins_csv, (np.mean(r.steps) - t0) * dt, str(int(r.index)))
-                for r in results[1:]]
-    C = continuum.fit_c_multi(problems, _c_range(args), args.steps)
-    per_window = []
-    for r, prob in zip(results[1:], problems):
-        res, n = continuum.residual(prob, continuum.solve(prob, C, args.steps))
-        res0, _ = continuum.residual(prob, prob.q0)
-        per_window.append({"window": int(r.index), "duration": prob.duration,
-                           "rms_residual": math.sqrt(res / n) if n else None,
-                           "rms_residual_no_transport": math.sqrt(res0 / n) if n else None})
-    return C, per_window
-
-
-def _python_report(prob, C, q):
-    res, n = continuum.residual(prob, q)
-    return {"C_mm2": C / continuum.MM2, "C_m2": C, "rms_residual": math.sqrt(res / n) if n else None,
-            "integral_initial": prob.integral(prob.q0), "integral_final": prob.integral(q),
-            "solver": "python"}
-
-
-def _solve_at(args, table, bins_csv, solver, duration, C, csv_path, json_path):
-    """The continuum solution at a given C [m^2] (no fit) against the last window:
-    written to csv_path, its report to json_path and returned."""
-    if solver:
-        rep = continuum.run_solver(solver, _solver_args(args, bins_csv, duration) + [
-            "--C-mm2", repr(C / continuum.MM2), "--target-window", "last", "--output", csv_path],
-            json_path)
-        rep["solver"] = solver
-    else:
-        prob = _problem(args, table, bins_csv, duration)
-        q = continuum.solve(prob, C, args.steps)
-        continuum.write_solution(csv_path, prob, q)
-        rep = _python_report(prob, C, q)
-        with open(json_path, "w") as fh:
-            json.dump(rep, fh, indent=2)
-    rep["output"] = csv_path
-    return rep
-
+# ------------------------------------------------------------- settings ---
 
 def initial_snapshot_windows(steps, n):
     """Windows as a --windows string: the first snapshot alone (the initial state, t = 0),
@@ -260,19 +97,24 @@ def initial_snapshot_windows(steps, n):
     return ",".join("%d:%d" % w for w in [(steps[0], steps[0])] + rest)
 
 
-def _find_dumps(run_dir, explicit, stem):
+def _find_dumps(run_dir, explicit, stem, settings_name=None):
     if explicit:
         return explicit
+    if settings_name:
+        p = os.path.join(run_dir, settings_name)
+        if glob.glob(p):
+            return [p]
     for pattern in ("%s*.dump" % stem, "%s*.dump.gz" % stem, "%s*.gz" % stem):
         if glob.glob(os.path.join(run_dir, pattern)):
             return [os.path.join(run_dir, pattern)]
     return None
 
 
-def _find_log(run_dir, explicit):
+def _find_log(run_dir, explicit, settings_name=None):
     if explicit:
         return explicit
-    for name in ("log.liggghts", "log.lammps", "log.txt"):
+    names = ([settings_name] if settings_name else []) + ["log.liggghts", "log.lammps", "log.txt"]
+    for name in names:
         p = os.path.join(run_dir, name)
         if os.path.exists(p):
             return p
@@ -280,53 +122,178 @@ def _find_log(run_dir, explicit):
     return logs[0] if logs else None
 
 
+def _find_liquid_source(run_dir, explicit, rs, log):
+    """The fix's bookkeeping: --liquid-file, run.json's liquid_file, its liquid_log
+    (fix print of the older decks), liquid.log, else the log."""
+    if explicit:
+        return explicit
+    for key in ("liquid_file", "liquid_log"):
+        if rs.get(key):
+            p = os.path.join(run_dir, rs[key])
+            if os.path.exists(p) and os.path.getsize(p) > 0:
+                return p
+    for name in ("liquid.txt", "liquid.log"):
+        p = os.path.join(run_dir, name)
+        if os.path.exists(p) and os.path.getsize(p) > 0:
+            return p
+    return log
+
+
+class RunSettings:
+    """The run's settings: options first, then run.json, then the cell defaults."""
+
+    def __init__(self, args):
+        self.rs = read_run_settings(args.run_dir, args.run_json)
+        rs = self.rs
+        self.geometry = args.geometry or rs.get("geometry")
+        if self.geometry not in bin_liquid.GEOMETRIES:
+            raise PostError("%s: no geometry (no run.json with 'geometry'): give --geometry linear|circular"
+                            % args.run_dir)
+        default_slit = bin_liquid.LINEAR_SLIT if self.geometry == "linear" else bin_liquid.CIRCULAR_R_SLIT
+        self.slit = args.slit_mm * 1e-3 if args.slit_mm is not None else rs.get("slit", default_slit)
+        self.fix_id = args.liquid_fix or rs.get("fix_id")
+        self.shear_per_step = args.shear_per_step if args.shear_per_step else rs.get("shear_per_step")
+        self.shear_unit = args.shear_unit or rs.get("shear_unit", "m" if self.geometry == "linear" else "turns")
+        self.label = args.label or rs.get("label") or os.path.basename(os.path.abspath(args.run_dir))
+        self.a_range = args.a_range_mm
+        if self.a_range is None and self.geometry == "circular" and "r_inner" in rs and "r_outer" in rs:
+            self.a_range = "%g:%g" % (rs["r_inner"] * 1e3, rs["r_outer"] * 1e3)
+        self.z_range = args.z_range_mm
+        if self.z_range is None and "height" in rs:
+            self.z_range = "0:%g" % (rs["height"] * 1e3)
+        self.sector = args.sector_angle
+        if self.sector == "auto" and self.geometry == "circular" and rs.get("sector_angle"):
+            self.sector = repr(float(rs["sector_angle"]))
+
+    def shear(self, steps, step0):
+        """Shear since step0 in the run's unit (or None without shear_per_step)."""
+        if not self.shear_per_step:
+            return None
+        return (np.asarray(steps, float) - step0) * self.shear_per_step
+
+    def shear_text(self, lo, hi):
+        if lo is None:
+            return None
+        unit = self.shear_unit
+        if unit == "m" and hi < 0.1:
+            return "%.3g-%.3g mm of shear" % (lo * 1e3, hi * 1e3)
+        return "%.3g-%.3g %s of shear" % (lo, hi, unit)
+
+
 def build_parser():
     p = argparse.ArgumentParser(
         prog="pipeline.py",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
         description="Post-process a run folder: bin, fit the shear band, fit C of the continuum "
-                    "model, draw the figures and print a summary (depletion in the band, C, "
-                    "liquid conservation from the log).",
-        epilog="Example: pipeline.py out/linear_run --geometry linear")
-    p.add_argument("run_dir", help="folder with atoms*.dump[.gz], bridges*.dump[.gz] and log.liggghts")
-    p.add_argument("--geometry", choices=bin_liquid.GEOMETRIES, required=True)
-    p.add_argument("--atoms", nargs="+", help="atoms dumps (default: RUN_DIR/atoms*.dump[.gz])")
-    p.add_argument("--bridges", nargs="+", help="bridge dumps (default: RUN_DIR/bridges*.dump[.gz])")
+                    "model (liquid-continuum) to the bridge liquid per volume and to Q_b, draw the "
+                    "figures and print a summary (depletion in the band, C, liquid conservation). "
+                    "Defaults come from the run's run.json; the options override them.",
+        epilog="Example: pipeline.py runs/linear_m2")
+    p.add_argument("run_dir", help="run folder (atoms*.dump[.gz], bridges*.dump[.gz], run.json, logs)")
+    p.add_argument("--run-json", help="settings file of the run (default: RUN_DIR/run.json if present)")
+    p.add_argument("--geometry", choices=bin_liquid.GEOMETRIES, help="cell (default: run.json)")
+    p.add_argument("--label", help="name of the run in legends (default: run.json's label or the folder)")
+    p.add_argument("--atoms", nargs="+", help="atoms dumps (default: run.json, else RUN_DIR/atoms*.dump[.gz])")
+    p.add_argument("--bridges", nargs="+", help="bridge dumps (default: run.json, else RUN_DIR/bridges*.dump[.gz])")
     p.add_argument("--bridge-columns", help="bridge column mapping (see bin_liquid.py)")
-    p.add_argument("--log", help="LIGGGHTS log (default: RUN_DIR/log.liggghts)")
-    p.add_argument("--liquid-fix", help="ID of fix liquid/bridge in the thermo columns (default: liquid)")
+    p.add_argument("--log", help="LIGGGHTS log (default: run.json's log, else RUN_DIR/log.liggghts)")
+    p.add_argument("--liquid-file", help="fix liquid/bridge bookkeeping: its 'file' output, a liquid.log "
+                                         "(fix print) or a log (default: from run.json, liquid.log, the log)")
+    p.add_argument("--liquid-fix", help="ID of fix liquid/bridge in thermo columns (default: run.json, liquid)")
+    p.add_argument("--slit-mm", type=float, help="slit position x or R_s [mm] (default: run.json, 25 / 150)")
+    p.add_argument("--shear-per-step", type=float,
+                   help="shear per timestep for the axes (default: run.json: dt*V [m] or dt/period [turns])")
+    p.add_argument("--shear-unit", help="unit of --shear-per-step (default: run.json, m or turns)")
     p.add_argument("--out", help="output folder (default: RUN_DIR/post)")
-    p.add_argument("--bin-width-mm", type=float, default=2.5)
-    p.add_argument("--bin-height-mm", type=float, default=1.0)
-    p.add_argument("--a-range-mm", help="binned x or r range LO:HI [mm]")
-    p.add_argument("--z-range-mm", help="binned z range LO:HI [mm]")
+    p.add_argument("--bin-width-mm", type=float, default=2.5, help="bin size in x or r [mm]")
+    p.add_argument("--bin-height-mm", type=float, default=1.0, help="bin size in z [mm]")
+    p.add_argument("--rate-bin-mm", type=float, default=1.25,
+                   help="|gamma_dot| from velocity bins of about this width in x or r [mm] (the bins split "
+                        "into round(bin width / this) parts; the bin width itself: the bins' own rate)")
+    p.add_argument("--a-range-mm", help="binned x or r range LO:HI [mm] (default: the box / run.json radii)")
+    p.add_argument("--z-range-mm", help="binned z range LO:HI [mm] (default: 0 to run.json's height, else the box)")
     p.add_argument("--sector-angle", default="auto", help="circular: sector angle [rad] or auto")
-    p.add_argument("--n-windows", type=int, default=4, help="windows of equal snapshot count (4)")
+    p.add_argument("--n-windows", type=int, default=5, help="windows (with the t = 0 snapshot as the first)")
     p.add_argument("--windows", help="explicit windows A:B,C:D (first = initial, last = final)")
-    p.add_argument("--initial-snapshot", action="store_true",
-                   help="first window = the first snapshot alone (the state at t = 0, as the paper's "
-                        "initial condition), the others split into N-1 windows")
-    p.add_argument("--dt", type=float, help="timestep size [s] (default: from the log)")
-    p.add_argument("--z-min-mm", type=float, default=0.625, help="continuum domain z > this [mm] (0.625)")
+    p.add_argument("--no-initial-snapshot", dest="initial_snapshot", action="store_false",
+                   help="split all snapshots into N windows of equal count (the first window is then "
+                        "a mean over sheared states, not the state at t = 0)")
+    p.add_argument("--dt", type=float, help="timestep size [s] (default: run.json, else the log)")
+    p.add_argument("--z-min-mm", type=float, default=0.625, help="continuum domain z > this [mm]")
     p.add_argument("--z-max-mm", type=float, help="continuum domain z < this [mm] (default: all bins with data)")
+    p.add_argument("--fit-z-min-mm", type=float, default=3.0,
+                   help="compare with the simulation at z >= this [mm] (the solve keeps the whole domain)")
     p.add_argument("--depletion-z-min-mm", type=float, default=3.0,
-                   help="average the depletion over heights above this [mm] (3)")
-    p.add_argument("--edge-factor", type=float, default=2.0,
-                   help="band edges at x_c +- factor * W (2)")
+                   help="average the depletion over heights above this [mm]")
+    p.add_argument("--edge-factor", type=float, default=2.0, help="band edges at x_c +- factor * W")
     p.add_argument("--C-range-mm2", default="1e-4:10", help="search range of C [mm^2]")
-    p.add_argument("--fit-all-windows", action="store_true",
-                   help="fit C to every window after the first at once (each at its own time), "
-                        "not only to the last: less noise on long runs (Python solver for the fit)")
+    p.add_argument("--fit-windows", choices=("all", "last"), default="all",
+                   help="fit C to every window after the first at once, or to the last only")
     p.add_argument("--compare-c-mm2", type=float, default=0.0675,
                    help="also solve at this C and draw fig4_C<C>.png (paper: 0.0675; negative: skip)")
     p.add_argument("--fit-quantity", choices=FIT_QUANTITIES, default="bridge_liquid_content",
-                   help="bins.csv column the continuum equation is fitted to: bridge liquid per "
-                        "volume (default, conserved), liquid per volume by grain centre, or Q_b")
+                   help="bins.csv column of the main fit: bridge liquid per volume (conserved), Q_b "
+                        "(the paper's definition) or liquid per volume by grain centre; C for Q_b is "
+                        "reported next to it in any case")
+    p.add_argument("--no-c-of-z", dest="c_of_z", action="store_false", help="skip C(z), the fit row by row")
     p.add_argument("--steps", type=int, default=400, help="time steps of each continuum solve")
-    p.add_argument("--solver", help="liquid-continuum binary (default: $LIQUID_CONTINUUM, build*/)")
-    p.add_argument("--python-solver", action="store_true", help="use the Python solver")
-    p.add_argument("--no-figures", action="store_true")
+    p.add_argument("--solver", help="liquid-continuum binary (default: $LIQUID_CONTINUUM, build*/, PATH)")
+    p.add_argument("--band-mm", help="band range(s) of the trend [mm] (default: slit +- 5 mm, linear; "
+                                     "R_c of the last window +- 2 mm, circular)")
+    p.add_argument("--outside-mm", help="range(s) outside the band for the trend [mm] (default: the 10 mm "
+                                        "(linear) or 20 %% of the gap (circular) next to each wall)")
+    p.add_argument("--trend-z-min-mm", type=float, default=3.4, help="trend and profile: bins above this z [mm]")
+    p.add_argument("--no-figures", action="store_true", help="write the tables only")
     add_progress_options(p)
     return p
+
+
+def _solver_common(args, bins_csv, dt, quantity):
+    return ["--input", bins_csv, "--q-column", quantity, "--time-per-step", repr(dt),
+            "--targets", "all" if args.fit_windows == "all" else "one",
+            "--z-min-mm", args.z_min_mm, "--steps", args.steps,
+            "--residual-z-mm", "%g:" % args.fit_z_min_mm] + (
+        ["--z-max-mm", args.z_max_mm] if args.z_max_mm is not None else [])
+
+
+def fit_quantity(args, solver, bins_csv, dt, quantity, out):
+    """C fitted to one bins.csv column: report dict (with the cost profile's path)."""
+    stem = os.path.join(out, "continuum" + ("" if quantity == args.fit_quantity else "_" + quantity))
+    prof = os.path.join(out, "cost_%s.csv" % quantity)
+    rep = continuum.run_solver(solver, _solver_common(args, bins_csv, dt, quantity) + [
+        "--fit", "--C-range-mm2", args.C_range_mm2, "--profile", prof, "--output", stem + ".csv"],
+        stem + ".json")
+    rep["quantity"] = quantity
+    rep["profile"] = prof
+    rep["output"] = stem + ".csv"
+    rep["fit"] = "all windows" if args.fit_windows == "all" else "last window"
+    return rep
+
+
+def c_of_z(args, solver, bins_csv, dt, quantity, zs, dz, out):
+    """C fitted row by row: the residual of one row of bins at a time (whole-domain solve)."""
+    rows = []
+    tmp = os.path.join(out, "_cz.csv")
+    for z in progress_iter([z for z in zs if z >= args.fit_z_min_mm * 1e-3], "C(z) fits", args.progress):
+        lo, hi = (z - 0.5 * dz) * 1e3, (z + 0.5 * dz) * 1e3
+        common = _solver_common(args, bins_csv, dt, quantity)
+        k = common.index("--residual-z-mm")
+        common[k + 1] = "%.6g:%.6g" % (lo, hi)
+        try:
+            rep = continuum.run_solver(solver, common + ["--fit", "--C-range-mm2", args.C_range_mm2,
+                                                         "--output", tmp], tmp + ".json")
+        except PostError:
+            continue
+        rows.append((z, rep["C_mm2"], rep["residual_over_no_transport"] or math.nan,
+                     1.0 if rep.get("fit_at_range_edge") else 0.0, rep["target_cells"]))
+    for f in (tmp, tmp + ".json"):
+        if os.path.exists(f):
+            os.remove(f)
+    table = {"z": np.array([r[0] for r in rows]), "C_mm2": np.array([r[1] for r in rows]),
+             "residual_over_no_transport": np.array([r[2] for r in rows]),
+             "at_range_edge": np.array([r[3] for r in rows]), "target_cells": np.array([r[4] for r in rows])}
+    write_csv(os.path.join(out, "c_of_z_%s.csv" % quantity), table)
+    return table
 
 
 def run_pipeline(args):
@@ -334,165 +301,241 @@ def run_pipeline(args):
     run_dir = args.run_dir
     if not os.path.isdir(run_dir):
         raise PostError("%s: not a folder" % run_dir)
+    st = RunSettings(args)
+    rs = st.rs
     out = args.out or os.path.join(run_dir, "post")
     os.makedirs(out, exist_ok=True)
-    atoms = _find_dumps(run_dir, args.atoms, "atoms")
-    bridges = _find_dumps(run_dir, args.bridges, "bridges")
+    atoms = _find_dumps(run_dir, args.atoms, "atoms", rs.get("atoms_dump"))
+    bridges = _find_dumps(run_dir, args.bridges, "bridges", rs.get("bridges_dump"))
     if atoms is None:
         raise PostError("%s: no atoms*.dump[.gz] (give --atoms)" % run_dir)
     if bridges is None:
         raise PostError("%s: no bridges*.dump[.gz] (give --bridges)" % run_dir)
-    log = _find_log(run_dir, args.log)
-    summary = {"run_dir": run_dir, "geometry": args.geometry, "outputs": {}}
+    log = _find_log(run_dir, args.log, rs.get("log"))
+    summary = {"run_dir": run_dir, "geometry": st.geometry, "label": st.label, "slit": st.slit,
+               "fit_z_min_mm": args.fit_z_min_mm,
+               "run_settings": rs.get("_path"), "outputs": {}}
     notes = []
+    if not rs:
+        notes.append("no run.json in the run folder: cell defaults and options only")
+    solver = continuum.find_solver(args.solver)
 
-    dt = args.dt if args.dt else (timestep_from_log(log) if log else None)
+    dt = args.dt or rs.get("dt") or (timestep_from_log(log) if log else None)
     summary["dt"] = dt
 
-    # 1. binning
+    # 1. binning (one read of the dumps: windows, per-snapshot bridge sums)
     windows = args.windows
     if args.initial_snapshot and not windows:
         windows = initial_snapshot_windows(dumpio.list_timesteps(atoms), args.n_windows)
     ns = argparse.Namespace(
-        geometry=args.geometry, bin_width_mm=args.bin_width_mm, bin_height_mm=args.bin_height_mm,
-        a_range_mm=args.a_range_mm, z_range_mm=args.z_range_mm, depth_mm=None,
-        sector_angle=args.sector_angle, axis_mm="0,0", from_step=None, to_step=None,
+        geometry=st.geometry, bin_width_mm=args.bin_width_mm, bin_height_mm=args.bin_height_mm,
+        a_range_mm=st.a_range, z_range_mm=st.z_range, depth_mm=None,
+        sector_angle=st.sector, axis_mm="0,0", from_step=None, to_step=None,
         windows=windows, n_windows=None if windows else args.n_windows,
-        liquid_column=None, bridge_columns=args.bridge_columns, progress=args.progress)
+        liquid_column=None, bridge_columns=args.bridge_columns, progress=args.progress,
+        rate_refine=max(1, int(round(args.bin_width_mm / args.rate_bin_mm))))
     settings = bin_liquid.settings_from_args(ns)
-    grid, results = bin_liquid.bin_run(settings, atoms, bridges)
+    bridge_recs = {}
+    grid, results = bin_liquid.bin_run(settings, atoms, bridges, bridge_records_out=bridge_recs)
     if len(results) < 2:
         raise PostError("need at least 2 windows (initial and final); have %d" % len(results))
     table = bin_liquid.results_table(grid, results, dt, None)
     bins_csv = os.path.join(out, "bins.csv")
     write_csv(bins_csv, table)
     summary["outputs"]["bins"] = bins_csv
-    summary["windows"] = [{"index": r.index, "steps": [min(r.steps), max(r.steps)], "snapshots": len(r.steps)}
-                          for r in results]
+    step0 = min(results[0].steps)
+    summary["windows"] = []
+    for r in results:
+        w = {"index": r.index, "steps": [min(r.steps), max(r.steps)], "snapshots": len(r.steps)}
+        sh = st.shear([min(r.steps), max(r.steps)], step0)
+        if sh is not None:
+            w["shear"] = [float(sh[0]), float(sh[1])]
+            w["shear_text"] = st.shear_text(sh[0], sh[1])
+        summary["windows"].append(w)
+    summary["shear_unit"] = st.shear_unit
+    last_text = summary["windows"][-1].get("shear_text") or "window %d" % results[-1].index
     if not args.no_figures:
-        bin_liquid.plot_window(grid, results[-1], os.path.join(out, "bins.png"), args.geometry + " cell,")
+        bin_liquid.plot_window(grid, results[-1], os.path.join(out, "bins.png"),
+                               "%s (%s cell), %s:" % (st.label, st.geometry, last_text))
         summary["outputs"]["bins_png"] = os.path.join(out, "bins.png")
 
     # 2. shear band (last window)
     last = int(results[-1].index)
     rows = rows_of_window(table, last)
-    zs, fits = shear_band.fit_table(rows, args.geometry)
+    zs, fits = shear_band.fit_table(rows, st.geometry)
     band_csv = os.path.join(out, "band.csv")
     write_csv(band_csv, shear_band.fits_table(last, zs, fits), shear_band.CSV_COLUMNS)
     summary["outputs"]["band"] = band_csv
-    bsum = shear_band.band_summary(zs, fits, args.geometry, shear_band.filling_height(rows),
-                                   bin_liquid.CIRCULAR_R_SLIT)
+    bsum = shear_band.band_summary(zs, fits, st.geometry, shear_band.filling_height(rows), st.slit)
+    bsum["slit"] = st.slit
     summary["band"] = bsum
     if not args.no_figures:
-        shear_band.plot_band(rows, zs, fits, args.geometry, os.path.join(out, "band.png"), bsum,
-                             "%s cell, window %d" % (args.geometry, last))
+        shear_band.plot_band(rows, zs, fits, st.geometry, os.path.join(out, "band.png"), bsum,
+                             "%s (%s cell), %s" % (st.label, st.geometry, last_text), slit=st.slit)
         summary["outputs"]["band_png"] = os.path.join(out, "band.png")
 
     # 3. depletion
-    dep, per_z = depletion(rows, zs, fits, args.geometry, args.depletion_z_min_mm * 1e-3, args.edge_factor)
+    dep, per_z = depletion(rows, zs, fits, st.geometry, args.depletion_z_min_mm * 1e-3, args.edge_factor)
     first_rows = rows_of_window(table, int(results[0].index))
-    dep0, _ = depletion(first_rows, zs, fits, args.geometry, args.depletion_z_min_mm * 1e-3, args.edge_factor)
+    dep0, _ = depletion(first_rows, zs, fits, st.geometry, args.depletion_z_min_mm * 1e-3, args.edge_factor)
     summary["depletion"] = {"value": dep, "initial_window_value": dep0, "per_height": per_z,
                             "z_min": args.depletion_z_min_mm * 1e-3, "edge_factor": args.edge_factor}
 
-    # 4. continuum fit of C
-    cont_csv = os.path.join(out, "continuum.csv")
-    cont_json = os.path.join(out, "continuum.json")
+    # 3b. band ratios of every snapshot, radial profile (from the binning's per-snapshot sums)
+    band_r, outside_r = trend_ranges(args, st, grid, bsum)
+    trend_tab = bin_liquid.band_ratio_table(grid, bridge_recs, band_r, outside_r, args.trend_z_min_mm * 1e-3)
+    sh = st.shear(trend_tab["step"], step0)
+    trend_tab["shear"] = sh if sh is not None else trend_tab["step"] - step0
+    trend_csv = os.path.join(out, "trend.csv")
+    write_csv(trend_csv, trend_tab)
+    summary["outputs"]["trend"] = trend_csv
+    summary["trend"] = {"band": band_r, "outside": outside_r, "z_min": args.trend_z_min_mm * 1e-3,
+                        "liquid_ratio_last": float(trend_tab["liquid_ratio"][-1]),
+                        "bridge_ratio_last": float(trend_tab["bridge_ratio"][-1])}
+    if st.geometry == "circular":
+        prof = bin_liquid.radial_profile_table(grid, bridge_recs, args.trend_z_min_mm * 1e-3,
+                                               last=max(1, len(results[-1].bridge_steps)))
+        prof_csv = os.path.join(out, "profile.csv")
+        write_csv(prof_csv, prof)
+        summary["outputs"]["profile"] = prof_csv
+
+    # 4. continuum fits of C
     summary["continuum"] = None
     if dt is None:
-        notes.append("no timestep size (no 'timestep' line in the log, no --dt): continuum fit skipped")
+        notes.append("no timestep size (no run.json, no 'timestep' line in the log, no --dt): "
+                     "continuum fits skipped")
     else:
-        duration = (np.mean(results[-1].steps) - np.mean(results[0].steps)) * dt
-        solver = None if args.python_solver else continuum.find_solver(args.solver)
-        c_all = None
-        if args.fit_all_windows:
-            c_all, per_window = _fit_all_windows(args, table, bins_csv, results, dt)
-            rep = _solve_at(args, table, bins_csv, solver, duration, c_all, cont_csv, cont_json)
-        elif solver:
-            rep = continuum.run_solver(solver, _solver_args(args, bins_csv, duration) + [
-                "--fit", "--C-range-mm2", args.C_range_mm2, "--output", cont_csv], cont_json)
-            rep["solver"] = solver
-        else:
-            prob = _problem(args, table, bins_csv, duration)
-            C = continuum.fit_c(prob, _c_range(args), args.steps)
-            q = continuum.solve(prob, C, args.steps)
-            continuum.write_solution(cont_csv, prob, q)
-            rep = _python_report(prob, C, q)
-            with open(cont_json, "w") as fh:
-                json.dump(rep, fh, indent=2)
-        if not solver:
-            notes.append("liquid-continuum not found (build it, or set LIQUID_CONTINUUM): "
-                         "used the Python solver")
-        rep["duration"] = duration
-        rep["quantity"] = args.fit_quantity
-        rep["fit"] = "all windows" if c_all is not None else "last window"
-        if c_all is not None:
-            rep["per_window"] = per_window
+        quantities = [args.fit_quantity] + [q for q in ("bridge_volume_mean", "bridge_liquid_content")
+                                            if q != args.fit_quantity]
+        fits_ = {}
+        for q in progress_iter(quantities, "continuum fits", args.progress):
+            fits_[q] = fit_quantity(args, solver, bins_csv, dt, q, out)
+        rep = fits_[args.fit_quantity]
         summary["continuum"] = rep
-        summary["outputs"]["continuum"] = cont_csv
+        summary["continuum_by_quantity"] = {q: {k: r.get(k) for k in (
+            "C_mm2", "rms_residual", "relative_rms_residual", "residual_over_no_transport",
+            "fit_at_range_edge", "profile", "output")} for q, r in fits_.items()}
+        summary["outputs"]["continuum"] = rep["output"]
+        if rep.get("dropped_cells"):
+            notes.append("continuum: %d of %d cells in the z range left out (no grains or no rate in some "
+                         "window), %d whole rows" % (rep["dropped_cells"], rep["cells_in_range"],
+                                                     rep["dropped_rows"]))
         if args.compare_c_mm2 is not None and args.compare_c_mm2 >= 0:
             stem = os.path.join(out, "continuum_C%g" % args.compare_c_mm2)
-            summary["continuum_compare"] = _solve_at(args, table, bins_csv, solver, duration,
-                                                     args.compare_c_mm2 * continuum.MM2,
-                                                     stem + ".csv", stem + ".json")
-            summary["continuum_compare"]["C_mm2"] = args.compare_c_mm2
-            summary["outputs"]["continuum_compare"] = summary["continuum_compare"]["output"]
+            cmp_ = continuum.run_solver(solver, _solver_common(args, bins_csv, dt, args.fit_quantity) + [
+                "--C-mm2", repr(args.compare_c_mm2), "--output", stem + ".csv"], stem + ".json")
+            cmp_["C_mm2"] = args.compare_c_mm2
+            cmp_["output"] = stem + ".csv"
+            summary["continuum_compare"] = cmp_
+            summary["outputs"]["continuum_compare"] = cmp_["output"]
+        if args.c_of_z:
+            cz = c_of_z(args, solver, bins_csv, dt, args.fit_quantity, grid.z_centres,
+                        float(np.diff(grid.z_edges)[0]), out)
+            summary["c_of_z"] = {"z": cz["z"].tolist(), "C_mm2": cz["C_mm2"].tolist(),
+                                 "residual_over_no_transport": cz["residual_over_no_transport"].tolist()}
+            summary["outputs"]["c_of_z"] = os.path.join(out, "c_of_z_%s.csv" % args.fit_quantity)
 
-    # 5. conservation from the log
+    # 5. conservation and the bridge count from the fix's output
     summary["conservation"] = None
-    if log is None:
-        notes.append("no log file: liquid conservation not checked")
+    src = _find_liquid_source(run_dir, args.liquid_file, rs, log)
+    if src is None:
+        notes.append("no liquid file and no log: liquid conservation not checked")
     else:
-        summary["conservation"] = liquid_conservation(log, args.liquid_fix)
-        summary["log"] = log
+        summary["conservation"] = liquid_conservation(src, st.fix_id)
 
-    # 6. figures
+    # 6. figures (drawing only, from the tables above)
     if not args.no_figures:
-        import figures
-        if args.geometry == "linear":
-            fa = ["fig4", "--bins", bins_csv, "--initial"] + (
-                ["--continuum", cont_csv, "--continuum-quantity", args.fit_quantity,
-                 "--c-mm2", "%.4g" % summary["continuum"]["C_mm2"]]
-                if summary["continuum"] else []) + ["--out", os.path.join(out, "fig4.png")]
-            figures.run(fa)
-            summary["outputs"]["fig4"] = os.path.join(out, "fig4.png")
-            cmp_ = summary.get("continuum_compare")
-            if cmp_:
-                png = os.path.join(out, "fig4_C%g.png" % cmp_["C_mm2"])
-                figures.run(["fig4", "--bins", bins_csv, "--initial", "--continuum", cmp_["output"],
-                             "--continuum-quantity", args.fit_quantity, "--c-mm2", "%g" % cmp_["C_mm2"],
-                             "--out", png])
-                summary["outputs"]["fig4_compare"] = png
-        else:
-            fa = ["fig3", "--label-m2", "this run", "--m2"] + list(bridges) + \
-                ["--out", os.path.join(out, "fig3.png"), "--csv", os.path.join(out, "fig3.csv")]
-            figures.run(fa)
-            summary["outputs"]["fig3"] = os.path.join(out, "fig3.png")
-        fb = ["fig2b", "--geometry", args.geometry, "--bridges"] + list(bridges) + ["--atoms"] + list(atoms) + \
-            ["--slit-mm", "%g" % (25.0 if args.geometry == "linear" else 150.0),
-             "--out", os.path.join(out, "fig2b.png")]
-        if args.bridge_columns:
-            fb += ["--bridge-columns", args.bridge_columns]
-        figures.run(fb)
-        summary["outputs"]["fig2b"] = os.path.join(out, "fig2b.png")
+        draw_figures(args, st, summary, out, bins_csv, atoms, bridges)
     summary["notes"] = notes
     with open(os.path.join(out, "summary.json"), "w") as fh:
         json.dump(summary, fh, indent=2, default=float)
     return summary
 
 
+def trend_ranges(args, st, grid, bsum):
+    """Band and outside ranges [m] of the trend: options, else around the slit (linear) or the
+    measured band centre (circular) and next to the walls."""
+    from figures import parse_ranges
+    lo, hi = float(grid.a_edges[0]), float(grid.a_edges[-1])
+    if args.band_mm:
+        band = parse_ranges(args.band_mm, "--band-mm")
+    elif st.geometry == "linear":
+        band = [(st.slit - 5e-3, st.slit + 5e-3)]
+    else:
+        c = bsum.get("surface_centre", st.slit)
+        band = [(c - 2e-3, c + 2e-3)]
+    if args.outside_mm:
+        outside = parse_ranges(args.outside_mm, "--outside-mm")
+    elif st.geometry == "linear":
+        outside = [(lo, lo + 10e-3), (hi - 10e-3, hi)]
+    else:
+        e = 0.2 * (hi - lo)
+        outside = [(lo, lo + e), (hi - e, hi)]
+    return band, outside
+
+
+def draw_figures(args, st, s, out, bins_csv, atoms, bridges):
+    import figures
+    c = s["continuum"]
+    last_w = s["windows"][-1]
+    when = last_w.get("shear_text") or "window %d" % last_w["index"]
+    label = "%s, %s" % (st.label, when)
+    if c:
+        figures.run(["cost", "--out", os.path.join(out, "cost.png"), "--title", st.label] +
+                    sum([["--profile", "%s=%s" % (QUANTITY_WORDS[q], r["profile"])]
+                         for q, r in s["continuum_by_quantity"].items()], []))
+        s["outputs"]["cost_png"] = os.path.join(out, "cost.png")
+        if s.get("c_of_z"):
+            figures.run(["c-of-z", "--csv", s["outputs"]["c_of_z"], "--title",
+                         "%s: C fitted row by row (%s)" % (st.label, QUANTITY_WORDS[args.fit_quantity]),
+                         "--out", os.path.join(out, "c_of_z.png")])
+            s["outputs"]["c_of_z_png"] = os.path.join(out, "c_of_z.png")
+    if st.geometry == "linear":
+        def fig4(cont_csv, C, png):
+            fa = ["fig4", "--bins", bins_csv, "--initial", "--label", label, "--out", png]
+            if cont_csv:
+                fa += ["--continuum", cont_csv, "--continuum-quantity", args.fit_quantity, "--c-mm2", "%.4g" % C]
+            figures.run(fa)
+        fig4(c["output"] if c else None, c["C_mm2"] if c else None, os.path.join(out, "fig4.png"))
+        s["outputs"]["fig4"] = os.path.join(out, "fig4.png")
+        cmp_ = s.get("continuum_compare")
+        if cmp_:
+            png = os.path.join(out, "fig4_C%g.png" % cmp_["C_mm2"])
+            fig4(cmp_["output"], cmp_["C_mm2"], png)
+            s["outputs"]["fig4_compare"] = png
+    else:
+        figures.run(["fig3", "--m2", s["outputs"]["profile"], "--label-m2", label,
+                     "--r-outer-mm", "%g" % (st.rs.get("r_outer", 0.180) * 1e3),
+                     "--r-inner-mm", "%g" % (st.rs.get("r_inner", 0.100) * 1e3),
+                     "--r-slit-mm", "%g" % (st.slit * 1e3), "--out", os.path.join(out, "fig3.png")])
+        s["outputs"]["fig3"] = os.path.join(out, "fig3.png")
+    figures.run(["trend", "--run", "%s=%s" % (st.label, s["outputs"]["trend"]),
+                 "--shear-label", "shear [%s]" % st.shear_unit if st.shear_per_step else "timesteps",
+                 "--out", os.path.join(out, "trend.png")])
+    s["outputs"]["trend_png"] = os.path.join(out, "trend.png")
+    fb = ["fig2b", "--geometry", st.geometry, "--bridges"] + list(bridges) + ["--atoms"] + list(atoms) + \
+        ["--slit-mm", "%g" % (st.slit * 1e3), "--label", st.label, "--out", os.path.join(out, "fig2b.png")]
+    if args.bridge_columns:
+        fb += ["--bridge-columns", args.bridge_columns]
+    figures.run(fb)
+    s["outputs"]["fig2b"] = os.path.join(out, "fig2b.png")
+
+
 def format_summary(s):
-    """The short text summary of a pipeline run."""
+    """The short text summary of a pipeline run (units on every number)."""
     lines = []
     w = s["windows"]
-    lines.append("run %s (%s cell): %d windows, steps %d..%d"
-                 % (s["run_dir"], s["geometry"], len(w), w[0]["steps"][0], w[-1]["steps"][1]))
+    span = w[-1].get("shear_text")
+    lines.append("run %s (%s cell, %s): %d windows, steps %d..%d%s"
+                 % (s["run_dir"], s["geometry"], s.get("label", ""), len(w), w[0]["steps"][0], w[-1]["steps"][1],
+                    ", last window " + span if span else ""))
     b = s["band"]
     a = "x" if s["geometry"] == "linear" else "R"
     if b.get("heights_fitted"):
-        lines.append("shear band (last window): %s_c = %.2f mm at the surface, W = %.2f..%.2f mm "
-                     "(%d/%d heights fitted)" % (a, b["surface_centre"] * 1e3, b["width_min"] * 1e3,
-                                                 b["width_max"] * 1e3, b["heights_fitted"], b["heights"]))
+        lines.append("shear band (last window): %s_c = %.2f mm at the surface (slit at %.2f mm), "
+                     "W = %.2f..%.2f mm (%d/%d heights fitted)"
+                     % (a, b["surface_centre"] * 1e3, s["slit"] * 1e3, b["width_min"] * 1e3,
+                        b["width_max"] * 1e3, b["heights_fitted"], b["heights"]))
     else:
         lines.append("shear band: no height could be fitted")
     d = s["depletion"]
@@ -504,21 +547,34 @@ def format_summary(s):
         lines.append("depletion: not defined (no fitted height with both edges inside the grid)")
     c = s["continuum"]
     if c:
-        rms = c.get("rms_residual")
-        lines.append("continuum fit of %s: C = %.4g mm^2 (paper: 0.0675 mm^2), rms residual %s, "
-                     "duration %.4g s [%s]" % (c.get("quantity", "?"), c["C_mm2"],
-                                               "%.3g" % rms if rms is not None else "n/a",
-                                               c["duration"], os.path.basename(str(c.get("solver")))))
+        for q, r in s["continuum_by_quantity"].items():
+            ratio = r.get("residual_over_no_transport")
+            lines.append("C fitted to %s: %.4g mm^2 (paper: 0.0675 mm^2), rms residual %.3g of the "
+                         "no-transport residual%s%s" % (QUANTITY_WORDS[q], r["C_mm2"], ratio if ratio else math.nan,
+                                                       " [at the edge of the search range]" if r.get("fit_at_range_edge") else "",
+                                                       " (main fit)" if q == c["quantity"] else ""))
+        lines.append("continuum: %d active cells, %d of %d left out (no grains or rate in some window; %d whole "
+                     "rows), compared at z >= %.3g mm over %d window(s)"
+                     % (c["active_cells"], c["dropped_cells"], c["cells_in_range"], c["dropped_rows"],
+                        s.get("fit_z_min_mm", float("nan")), len(c.get("per_window", []))))
     cc = s.get("continuum_compare")
     if c and cc and cc.get("rms_residual") is not None and c.get("rms_residual"):
-        lines.append("continuum at C = %g mm^2: rms residual %.3g (%.2f x the fitted C's)"
-                     % (cc["C_mm2"], cc["rms_residual"], cc["rms_residual"] / c["rms_residual"]))
+        lines.append("continuum at C = %g mm^2: rms residual %.3g of the no-transport residual (%.2f x the "
+                     "fitted C's)" % (cc["C_mm2"], cc.get("residual_over_no_transport") or math.nan,
+                                      cc["rms_residual"] / c["rms_residual"]))
+    if s.get("c_of_z"):
+        cz = s["c_of_z"]
+        lines.append("C(z) [mm^2]: " + ", ".join("%.1f mm: %.3g" % (z * 1e3, C) for z, C in zip(cz["z"], cz["C_mm2"])))
     cons = s["conservation"]
     if cons:
-        lines.append("liquid conservation (log, f_%s): max |f[7]| = %.3g, final f[7] = %.3g, "
-                     "(f[1]_end - f[1]_0)/f[1]_0 = %.3g over %d rows"
-                     % (cons["fix_id"], cons["max_abs_relative_change"], cons["final_relative_change"],
+        lines.append("liquid conservation (%s, %s): max |balance| = %.3g, final balance = %.3g, "
+                     "(total_end - total_0)/total_0 = %.3g over %d rows"
+                     % (os.path.basename(cons["source"]), cons["form"] + (", f_%s" % cons["fix_id"] if cons["fix_id"] else ""),
+                        cons["max_abs_relative_change"], cons["final_relative_change"],
                         cons["relative_change_total"], cons["rows"]))
+        if "bridges_first" in cons:
+            lines.append("bridges: %d at the start, %d at the end (max %d)"
+                         % (cons["bridges_first"], cons["bridges_last"], cons["bridges_max"]))
     for n in s.get("notes", []):
         lines.append("note: " + n)
     lines.append("outputs: " + ", ".join(os.path.basename(v) for v in s["outputs"].values())

@@ -71,6 +71,20 @@ class ProgressBar:
             self._shown = False
 
 
+def progress_iter(items, label, enabled=None):
+    """Iterate over ``items`` with a tqdm progress bar on stderr when tqdm is installed
+    (Debian: python3-tqdm) and ``enabled`` is True, or None and stderr is a terminal;
+    plain iteration otherwise (no tqdm: silently none)."""
+    items = list(items)
+    if enabled is False or (enabled is None and not sys.stderr.isatty()):
+        return iter(items)
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return iter(items)
+    return iter(tqdm(items, desc=label, leave=False, file=sys.stderr))
+
+
 def add_progress_options(parser):
     """Add ``--progress`` / ``--no-progress`` to an argparse parser."""
     group = parser.add_mutually_exclusive_group()

@@ -12,7 +12,7 @@ circular cell whose inner part rotates). W is the erf width: the strain rate
 across the band is a Gaussian of standard deviation W / sqrt(2).
 
 Literature law (Fenistein, van de Meent & van Hecke, PRL 92, 094301, 2004;
-quoted in physics.md section 4, *check before relying on it*): at the surface
+quoted in doc/physics.md section 4, *check before relying on it*): at the surface
 of a circular cell of filling height H and slit radius R_s,
 1 - R_c/R_s = (H/R_s)^(5/2), and the surface width grows roughly as H^(2/3).
 Here only one H is simulated, so the comparison is the surface centre against
@@ -209,8 +209,9 @@ def band_summary(zs, fits, geometry, height=math.nan, r_slit=None):
     return out
 
 
-def plot_band(rows, zs, fits, geometry, path, summary=None, title=""):
-    """PNG: normalised profiles with fits (left), centre and width vs z (right)."""
+def plot_band(rows, zs, fits, geometry, path, summary=None, title="", slit=None):
+    """PNG: normalised profiles with fits (left), centre and width vs z (right); the slit
+    (x or R_s [m]) marked in both when given."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -235,6 +236,9 @@ def plot_band(rows, zs, fits, geometry, path, summary=None, title=""):
     ax0.set_xlabel("%s [mm]" % a_name)
     ax0.set_ylabel(r"$(v_y - v_{min})/V$" if geometry == "linear" else r"$\omega/\Omega$")
     ax0.set_title("profiles (symbols) and erf fits (lines)")
+    if slit is not None:
+        ax0.axvline(slit * 1e3, color="0.5", ls="--", lw=0.8)
+        ax0.text(slit * 1e3, 1.02, " slit", color="0.4", fontsize=8, va="bottom")
     if pick:
         ax0.legend(fontsize=8)
     if ok:
@@ -255,6 +259,10 @@ def plot_band(rows, zs, fits, geometry, path, summary=None, title=""):
         if summary and "law_surface_centre" in summary:
             ax1.axhline(summary["law_surface_centre"] * 1e3, color="C0", ls=":",
                         label=r"law: $1-R_c/R_s=(H/R_s)^{5/2}$")
+        if slit is not None:
+            ax1.axhline(slit * 1e3, color="0.5", ls="--", lw=0.8, label="slit (%.1f mm)" % (slit * 1e3))
+            lo_, hi_ = ax1.get_ylim()
+            ax1.set_ylim(min(lo_, slit * 1e3 - 1), max(hi_, slit * 1e3 + 1))
         ax1.legend(loc="upper left", fontsize=8)
         ax2.legend(loc="lower right", fontsize=8)
     ax1.set_title("band centre and width vs height")
@@ -289,6 +297,7 @@ def fits_table(window, zs, fits):
 def build_parser():
     p = argparse.ArgumentParser(
         prog="shear_band.py",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
         description="Fit v(x)/V = 1/2 + 1/2 erf((x - x_c)/W) (linear cell) or "
                     "omega(r)/Omega = 1/2 + 1/2 erf((r - R_c)/W) (circular cell) at each height "
                     "of the binned velocity field of bin_liquid.py; write centre and width per "
@@ -304,7 +313,8 @@ def build_parser():
     p.add_argument("--z-min-mm", type=float, help="skip heights below this [mm]")
     p.add_argument("--height-mm", type=float,
                    help="filling height H [mm] for the literature law (default: from solid fraction)")
-    p.add_argument("--r-slit-mm", type=float, default=150.0, help="circular: slit radius R_s [mm] (150)")
+    p.add_argument("--r-slit-mm", type=float, help="slit: x (linear) or R_s (circular) [mm] "
+                                                   "(default: run.json next to BINS' folder, else 25 / 150)")
     p.add_argument("--csv", default="band.csv", help="output CSV (band.csv)")
     p.add_argument("--png", default="band.png", help="output PNG ('' for none) (band.png)")
     return p
@@ -321,6 +331,12 @@ def main(argv=None):
     else:
         windows = [select_window(table, args.window, args.bins)]
     z_min = args.z_min_mm * 1e-3 if args.z_min_mm is not None else None
+    if args.r_slit_mm is None:
+        import os
+        from runinfo import read_run_settings
+        d = os.path.dirname(os.path.abspath(args.bins))
+        rs = read_run_settings(d) or read_run_settings(os.path.dirname(d))
+        args.r_slit_mm = 1e3 * rs.get("slit", 0.025 if geometry == "linear" else 0.150)
     parts = []
     summary = None
     for w in windows:
@@ -337,7 +353,7 @@ def main(argv=None):
         rows = rows_of_window(table, windows[-1])
         zs, fits = fit_table(rows, geometry, args.v_low, args.v_high, args.min_points, z_min)
         plot_band(rows, zs, fits, geometry, args.png, summary,
-                  title="%s cell, window %d" % (geometry, windows[-1]))
+                  title="%s cell, window %d" % (geometry, windows[-1]), slit=args.r_slit_mm * 1e-3)
         print("plot -> %s" % args.png)
 
 

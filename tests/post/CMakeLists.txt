@@ -1,7 +1,7 @@
 # Tests of the post-processing tools (post/):
 #   post_pytest           all tests/post/test_*.py with the system python; the solver
 #                         binary is passed in $LIQUID_CONTINUUM
-#   test_continuum_core   GoogleTest of the solver core (post/continuum/*.h)
+#   test_continuum_core   GoogleTest of the solver core (post/liquid_continuum/*.h)
 # Needs the liquid-continuum target (add_subdirectory(post) before tests/).
 
 # The python with Debian's numpy/scipy/matplotlib/pytest: the first python3 on

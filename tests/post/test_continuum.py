@@ -1,7 +1,8 @@
-"""Continuum solver dQ/dt = C Laplacian(|gamma_dot| Q): the C++ program and the Python reference.
+"""Continuum solver dQ/dt = C Laplacian(|gamma_dot| Q): the C++ program and the test oracle.
 
-Every physics test runs on both backends ('python' = post/continuum.py, 'binary'
-= $LIQUID_CONTINUUM, skipped when not set). Tolerances are stated per test.
+Every physics test runs on both backends ('python' = the independent oracle
+tests/post/fv_oracle.py, 'binary' = $LIQUID_CONTINUUM, skipped when not set).
+Tolerances are stated per test.
 """
 
 import json
@@ -11,7 +12,7 @@ import subprocess
 import numpy as np
 import pytest
 
-import continuum
+import fv_oracle as oracle
 from conftest import run_script
 from postutil import read_csv
 
@@ -63,9 +64,9 @@ def run_backend(backend, tmp_path, a, z, q0, rate, C, duration, steps=400, schem
     write_bins(path, a, z, q0, rates, target, geometry)
     if backend == "python":
         table = read_csv(path)
-        prob = continuum.problem_from_table(table, path, duration=duration, z_min=-1.0)
-        Cf = continuum.fit_c(prob, steps=steps, scheme=scheme) if fit else C
-        q = continuum.solve(prob, Cf, steps, scheme)
+        prob = oracle.problem_from_table(table, path, duration=duration, z_min=-1.0)
+        Cf = oracle.fit_c(prob, steps=steps, scheme=scheme) if fit else C
+        q = oracle.solve(prob, Cf, steps, scheme)
         return q, {"C_m2": Cf, "integral_relative_change": prob.integral(q) / prob.integral(prob.q0) - 1}
     out = str(tmp_path / "out.csv")
     rep = str(tmp_path / "rep.json")
@@ -197,8 +198,8 @@ def test_fit_recovers_a_known_c(tmp_path, backend, binary_or_none):
     g = band_rate(a, z)
     q0 = np.full(g.shape, 2e-11)
     C_true, T = 0.0675 * MM2, 16.0
-    prob = continuum.FVProblem("linear", a, z, q0, [(T, g)], np.ones(g.shape, bool))
-    target = continuum.solve(prob, C_true, 400)
+    prob = oracle.FVProblem("linear", a, z, q0, [(T, g)], np.ones(g.shape, bool))
+    target = oracle.solve(prob, C_true, 400)
     _, rep = run_backend(backend, tmp_path, a, z, q0, g, 1.0 * MM2, T, target=target, fit=True,
                          binary=binary_or_none)
     assert rep["C_m2"] == pytest.approx(C_true, rel=1e-4)
@@ -226,9 +227,9 @@ def test_binary_matches_the_python_reference(tmp_path, solver_binary, geometry, 
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     t = read_csv(out)
-    prob = continuum.problem_from_table(read_csv(path), path, rate_window=rate_window, duration=30.0,
+    prob = oracle.problem_from_table(read_csv(path), path, rate_window=rate_window, duration=30.0,
                                         z_min=1.2e-3)
-    q = continuum.solve(prob, 0.0675 * MM2)
+    q = oracle.solve(prob, 0.0675 * MM2)
     an = "x" if geometry == "linear" else "r"
     ia = np.rint((t[an] - a[0]) / (a[1] - a[0])).astype(int)
     iz = np.rint((t["z"] - z[0]) / (z[1] - z[0])).astype(int)
@@ -280,16 +281,184 @@ def test_binary_reports_errors_clearly(tmp_path, solver_binary):
     assert p.returncode == 0 and "Laplacian" in p.stdout
 
 
-def test_python_wrapper_runs_the_binary_and_the_fallback(tmp_path, solver_binary):
+def test_python_wrapper_runs_the_binary(tmp_path, solver_binary):
+    """post/continuum.py passes its arguments to liquid-continuum: the same output."""
     a, z = grid(10, 6)
     g = band_rate(a, z)
     path = str(tmp_path / "b.csv")
     write_bins(path, a, z, np.full(g.shape, 2e-11), [g, g])
     results = []
-    for extra in ([], ["--python"]):
-        out = tmp_path / ("o%d.csv" % len(extra))
-        p = run_script("continuum.py", "--input", path, "--duration", "10", "--z-min-mm", "0",
-                       "--solver", solver_binary, "--output", out, *extra)
+    for wrapper in (True, False):
+        out = tmp_path / ("o%d.csv" % wrapper)
+        args = ["--input", path, "--duration", "10", "--z-min-mm", "0", "--output", out]
+        p = (run_script("continuum.py", "--solver", solver_binary, *args) if wrapper else
+             subprocess.run([solver_binary] + [str(x) for x in args], capture_output=True, text=True))
         assert p.returncode == 0, p.stderr
         results.append(read_csv(str(out))["q_end"])
-    np.testing.assert_allclose(results[0], results[1], rtol=1e-9)
+    np.testing.assert_array_equal(results[0], results[1])
+
+
+# ------------------------------------------------- the defects of issue 12 ---
+
+def write_windows(path, a, z, qs, rates, extra=None):
+    """A bin_liquid-like CSV with one Q and rate field per window and optional per-window
+    columns extra[name] = list (scalars per window or fields), exact floats."""
+    A, Z = np.meshgrid(a, z, indexing="ij")
+    da, dz = a[1] - a[0], z[1] - z[0]
+    cols = {k: [] for k in ("window", "x_lo", "x_hi", "x", "z_lo", "z_hi", "z", "bridge_volume_mean",
+                            "gamma_dot")}
+    extra = extra or {}
+    for name in extra:
+        cols[name] = []
+    for w, (q, g) in enumerate(zip(qs, rates)):
+        cols["window"].append(np.full(A.size, w))
+        cols["x_lo"].append(A.ravel() - da / 2)
+        cols["x_hi"].append(A.ravel() + da / 2)
+        cols["x"].append(A.ravel())
+        cols["z_lo"].append(Z.ravel() - dz / 2)
+        cols["z_hi"].append(Z.ravel() + dz / 2)
+        cols["z"].append(Z.ravel())
+        cols["bridge_volume_mean"].append(np.asarray(q, float).ravel())
+        cols["gamma_dot"].append(np.asarray(g, float).ravel())
+        for name, vals in extra.items():
+            cols[name].append(np.broadcast_to(np.asarray(vals[w], float), A.shape).ravel())
+    table = {k: np.concatenate(v) for k, v in cols.items()}
+    with open(path, "w") as fh:
+        fh.write(",".join(table) + "\n")
+        for i in range(len(table["window"])):
+            fh.write(",".join("nan" if np.isnan(v) else repr(float(v)) for v in (table[k][i] for k in table)) + "\n")
+    return table
+
+
+def shear_run(n_windows=4, per_window=5, dt_step=1.0, C=0.0675 * MM2, na=20, nz=10):
+    """Windows of a run sheared from t = 0: window 0 is the snapshot at the first shear step
+    (grains at rest: rate 0), windows 1.. hold per_window snapshots each, sheared at the band
+    rate g; Q of window k is the exact solution at its mean step. Returns the pieces."""
+    a, z = grid(na, nz)
+    g = 0.3 + band_rate(a, z)
+    q0 = np.full(g.shape, 2e-11)
+    steps = [np.array([0.0])] + [1000.0 * (1 + np.arange(per_window) + per_window * k)
+                                 for k in range(n_windows - 1)]
+    means = [float(s.mean()) for s in steps]
+    qs, rates = [q0], [np.zeros(g.shape)]
+    for k in range(1, n_windows):
+        prob = oracle.FVProblem("linear", a, z, q0, [(means[k] * dt_step, g)], np.ones(g.shape, bool))
+        qs.append(oracle.solve(prob, C, 400))
+        rates.append(g)
+    extra = {"step_mean": means, "step_from": [s[0] for s in steps], "step_to": [s[-1] for s in steps],
+             "n_snapshots": [len(s) for s in steps], "time_mean": [m * dt_step for m in means]}
+    return a, z, qs, rates, extra
+
+
+def run_binary(binary, *args):
+    p = subprocess.run([binary] + [str(x) for x in args] + ["--quiet"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    return p
+
+
+def test_rate_average_leaves_out_the_state_at_rest(tmp_path, solver_binary):
+    """Window 0 is the snapshot at the first shear step (rate 0, the grains at rest); the run is
+    sheared at g from t = 0 on. The rate of each target is the mean over the sheared time: the
+    fit gives back C (1e-4) for the last window and for all windows at once. With the snapshot
+    at rest counted (--rest-snapshot no) the drive is scaled by the sheared share of the
+    snapshots, 15/16 here, and C comes out too high by the inverse (the defect; the old plain
+    mean over windows scaled it by k/(k+1))."""
+    a, z, qs, rates, extra = shear_run()
+    path = str(tmp_path / "b.csv")
+    write_windows(path, a, z, qs, rates, extra)
+    rep = str(tmp_path / "r.json")
+    C = {}
+    for mode in ("yes", "no"):
+        for targets in ("one", "all"):
+            run_binary(solver_binary, "--input", path, "--time-per-step", "1", "--targets", targets, "--fit",
+                       "--z-min-mm", "-1", "--rest-snapshot", mode, "--output", tmp_path / "o.csv",
+                       "--report", rep)
+            r = json.load(open(rep))
+            C[mode, targets] = r["C_mm2"]
+            if mode == "yes":
+                assert r["rate_weights"] == {"0": 0, "1": 5, "2": 5, "3": 5}
+    assert C["yes", "one"] == pytest.approx(0.0675, rel=1e-4)
+    assert C["yes", "all"] == pytest.approx(0.0675, rel=1e-4)
+    # window 3 (of 0..3): the plain mean over 4 windows of which one is at rest -> 3/4 of the drive
+    w = extra["n_snapshots"]
+    plain = (w[1] + w[2] + w[3]) / (w[0] + w[1] + w[2] + w[3])  # 15/16
+    assert C["no", "one"] > 1.05 * C["yes", "one"]
+    assert C["no", "one"] == pytest.approx(0.0675 / plain, rel=0.02)
+    # the oracle reads the same table the same way
+    prob = oracle.problem_from_table(read_csv(path), path, time_per_step=1.0, z_min=-1.0)
+    assert oracle.fit_c(prob) / MM2 == pytest.approx(0.0675, rel=1e-4)
+
+
+def test_cells_without_grains_in_some_window_are_left_out(tmp_path, solver_binary):
+    """The top row empties as the packing compacts: no grains (n_grains = 0), no rate and
+    Q ~ 0 in the later windows. Only cells that hold grains in every window are fitted: the
+    report says how many were dropped (a whole row), and C is the generator's (5e-3); with the
+    row kept (--active span: Q0 and the rate of window 1 suffice, as before) the fit follows
+    that row: C is off by more than 3 % and the fit explains little."""
+    a, z, qs, rates, extra = shear_run()
+    na, nz = len(a), len(z)
+    top = np.zeros((na, nz), bool)
+    top[:, -1] = True
+    ng = []
+    for k in range(len(qs)):
+        n = np.full((na, nz), 4.0)
+        if k >= 2:
+            n[top] = 0.0
+            rates[k] = np.where(top, np.nan, rates[k])
+            qs[k] = np.where(top, 1e-14, qs[k])
+        ng.append(n)
+    extra["n_grains"] = ng
+    path = str(tmp_path / "b.csv")
+    write_windows(path, a, z, qs, rates, extra)
+    rep = str(tmp_path / "r.json")
+    out = {}
+    for mode in ("every-window", "span"):
+        run_binary(solver_binary, "--input", path, "--time-per-step", "1", "--targets", "all", "--fit",
+                   "--z-min-mm", "-1", "--active", mode, "--output", tmp_path / "o.csv", "--report", rep)
+        out[mode] = json.load(open(rep))
+    ew = out["every-window"]
+    assert ew["dropped_cells"] == na and ew["dropped_rows"] == 1 and ew["active_cells"] == na * (nz - 1)
+    assert ew["C_mm2"] == pytest.approx(0.0675, rel=5e-3)  # the domain lost a row: 2e-3
+    sp = out["span"]
+    assert abs(sp["C_mm2"] / 0.0675 - 1) > 0.03
+    assert sp["residual_over_no_transport"] > 10 * ew["residual_over_no_transport"]
+    prob = oracle.problem_from_table(read_csv(path), path, time_per_step=1.0, z_min=-1.0)
+    assert int(prob.active.sum()) == na * (nz - 1)
+
+
+def test_cost_profile_shows_how_well_c_is_determined(tmp_path, solver_binary):
+    """--profile: the relative rms residual on a log grid of C; its minimum lies next to the
+    fitted C, it is 1 where transport does nothing (small C) and 0 at the data's C."""
+    a, z, qs, rates, extra = shear_run()
+    path = str(tmp_path / "b.csv")
+    write_windows(path, a, z, qs, rates, extra)
+    prof = str(tmp_path / "cost.csv")
+    run_binary(solver_binary, "--input", path, "--time-per-step", "1", "--targets", "all", "--fit",
+               "--z-min-mm", "-1", "--profile", prof, "--profile-points", "33", "--output", tmp_path / "o.csv",
+               "--report", tmp_path / "r.json")
+    t = read_csv(prof)
+    assert len(t["C_mm2"]) == 33
+    k = int(np.argmin(t["relative_rms_residual"]))
+    assert t["C_mm2"][k - 1] < 0.0675 < t["C_mm2"][k + 1]
+    assert t["relative_rms_residual"][0] == pytest.approx(1.0, abs=0.05)
+    assert t["relative_rms_residual"][k] < 0.1
+    np.testing.assert_allclose(t["rms_residual"], np.sqrt(t["cost"] / json.load(open(tmp_path / "r.json"))["target_cells"]))
+
+
+def test_residual_z_range_and_per_window_report(tmp_path, solver_binary):
+    """--residual-z-mm: the comparison only over those rows (the solve keeps the whole domain):
+    the target cells are those rows' cells; per_window lists each target with its duration."""
+    a, z, qs, rates, extra = shear_run()
+    path = str(tmp_path / "b.csv")
+    write_windows(path, a, z, qs, rates, extra)
+    rep = tmp_path / "r.json"
+    run_binary(solver_binary, "--input", path, "--time-per-step", "2", "--targets", "all", "--fit",
+               "--z-min-mm", "-1", "--residual-z-mm", "3:", "--output", tmp_path / "o.csv", "--report", rep)
+    r = json.load(open(rep))
+    assert r["target_cells"] == 3 * len(a) * int(np.sum(z >= 3e-3))
+    assert [w["window"] for w in r["per_window"]] == [1, 2, 3]
+    assert [w["duration"] for w in r["per_window"]] == pytest.approx([2 * m for m in extra["step_mean"][1:]])
+    # the time per step doubled: C halves
+    assert r["C_mm2"] == pytest.approx(0.0675 / 2, rel=1e-3)
+    o = read_csv(str(tmp_path / "o.csv"))
+    assert sorted(set(o["window"].astype(int))) == [1, 2, 3]

@@ -1,6 +1,7 @@
-// Unit tests of the continuum solver core (post/continuum/*.h): conservation,
+// Unit tests of the continuum solver core (post/liquid_continuum/*.h): conservation,
 // zero-flux boundaries, the exact discrete decay of a cosine mode, relaxation to
-// uniform |gamma_dot| Q, and the Brent minimiser.
+// uniform |gamma_dot| Q, analytic Fourier and Bessel modes (second-order convergence), and
+// the Brent minimiser.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -86,6 +87,78 @@ TEST(ContinuumCore, CosineModeDecaysWithTheDiscreteEigenvalue) {
   const double amp = num / den / (0.2 * 1e-11);
   EXPECT_NEAR(amp, std::pow(1.0 / (1.0 + lam * T / steps), steps), 1e-10);
   EXPECT_NEAR(amp, std::exp(-C * g * k * k * T), 1e-2);  // continuous: space and time errors
+}
+
+// Independent checks against analytic solutions for a uniform rate g: a mode of the
+// operator decays as exp(-C g k^2 t). The scheme is second order in space: the error of the
+// decay falls by 4 when the grid is refined by 2 (checked), and is below 1 % here.
+namespace {
+
+// Relative error of the amplitude after T = e_folds / (C g k^2), on na x nz cells.
+double radial_mode_error(int na, int nz, double e_folds) {
+  // 0 < r < R, zero flux at r = R: J0(k r) cos(pi z / Lz) with J1(k R) = 0 (k R = 3.8317...)
+  // is an eigenmode of (1/r) d/dr (r d/dr) + d2/dz2, eigenvalue -(k^2 + (pi/Lz)^2).
+  const double R = 30e-3, Lz = 6e-3, C = 0.0675e-6, g = 2.0;
+  Problem p;
+  p.grid = Grid::uniform(Geometry::Circular, na, 0.0, R / na, nz, 0.0, Lz / nz);
+  p.active.assign(p.grid.cells(), 1);
+  p.q0.assign(p.grid.cells(), 0.0);
+  const double k = 3.831705970207512 / R, kz = M_PI / Lz, k2 = k * k + kz * kz;
+  std::vector<double> mode(p.grid.cells());
+  for (int c = 0; c < p.grid.cells(); ++c) {
+    mode[c] = std::cyl_bessel_j(0.0, k * p.grid.a[c / nz]) * std::cos(kz * p.grid.z[c % nz]);
+    p.q0[c] = 1e-11 * (1.0 + 0.2 * mode[c]);
+  }
+  p.segments.push_back({e_folds / (C * g * k2), std::vector<double>(p.grid.cells(), g)});
+  const Solver s(p);
+  const auto q = s.solve(C, 800, Scheme::CrankNicolson);
+  EXPECT_NEAR(s.integral(q) / s.integral(p.q0), 1.0, 1e-12);
+  double num = 0.0, den = 0.0;  // projection with the volume weight r
+  for (int c = 0; c < p.grid.cells(); ++c) {
+    const double w = p.grid.volume(c / nz);
+    num += w * (q[c] - 1e-11) * mode[c];
+    den += w * mode[c] * mode[c];
+  }
+  return num / den / (0.2 * 1e-11) / std::exp(-e_folds) - 1.0;
+}
+
+double fourier_mode_error(int na, int nz, double e_folds) {
+  // cos(kx x) cos(kz z) on [0, Lx] x [0, Lz] with zero flux on all sides.
+  const double Lx = 50e-3, Lz = 10e-3, C = 0.0675e-6, g = 5.0;
+  Problem p;
+  p.grid = Grid::uniform(Geometry::Linear, na, 0.0, Lx / na, nz, 0.0, Lz / nz);
+  p.active.assign(p.grid.cells(), 1);
+  p.q0.assign(p.grid.cells(), 0.0);
+  const double kx = 2 * M_PI / Lx, kz = M_PI / Lz, k2 = kx * kx + kz * kz;
+  std::vector<double> mode(p.grid.cells());
+  for (int c = 0; c < p.grid.cells(); ++c) {
+    mode[c] = std::cos(kx * p.grid.a[c / nz]) * std::cos(kz * p.grid.z[c % nz]);
+    p.q0[c] = 3e-11 * (1.0 + 0.3 * mode[c]);
+  }
+  p.segments.push_back({e_folds / (C * g * k2), std::vector<double>(p.grid.cells(), g)});
+  const auto q = Solver(p).solve(C, 800, Scheme::CrankNicolson);
+  double num = 0.0, den = 0.0;
+  for (int c = 0; c < p.grid.cells(); ++c) {
+    num += (q[c] - 3e-11) * mode[c];
+    den += mode[c] * mode[c];
+  }
+  return num / den / (0.3 * 3e-11) / std::exp(-e_folds) - 1.0;
+}
+
+}  // namespace
+
+TEST(ContinuumCore, RadialBesselModeDecaysAtTheAnalyticRate) {
+  const double e1 = radial_mode_error(60, 12, 1.0), e2 = radial_mode_error(120, 24, 1.0);
+  EXPECT_LT(std::fabs(e1), 1e-2);
+  EXPECT_LT(std::fabs(e2), 3e-3);
+  EXPECT_NEAR(e1 / e2, 4.0, 0.4);  // second order
+}
+
+TEST(ContinuumCore, FourierModeDecaysAtTheAnalyticRate) {
+  const double e1 = fourier_mode_error(40, 10, 2.0), e2 = fourier_mode_error(80, 20, 2.0);
+  EXPECT_LT(std::fabs(e1), 2e-2);
+  EXPECT_LT(std::fabs(e2), 5e-3);
+  EXPECT_NEAR(e1 / e2, 4.0, 0.4);
 }
 
 TEST(ContinuumCore, RelaxesToUniformRateTimesQ) {

@@ -1,4 +1,4 @@
-"""End-to-end pipeline on tiny synthetic runs, log parsing, depletion definition."""
+"""End-to-end pipeline on tiny synthetic runs, run.json, the fix's liquid file, depletion."""
 
 import json
 import math
@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import pipeline
+import runinfo
 import shear_band
 import synthetic
 from conftest import run_script
@@ -15,58 +16,219 @@ from postutil import read_csv
 
 
 def test_linear_pipeline_end_to_end(tmp_path, linear_run, solver_binary):
-    """Synthetic run made with C = 0.0675 mm^2: the pipeline gives back C (2 %), the log's
-    conservation numbers, a depleted band centre and all the outputs."""
+    """Synthetic run made with C = 0.0675 mm^2 and described by its run.json (no options):
+    the pipeline gives back C (6 %) for the bridge liquid per volume and for Q_b (the same here,
+    the bridge number is constant), the log's conservation numbers, a depleted band centre,
+    the cost profile, C(z) and all the outputs."""
     run_dir = os.path.dirname(linear_run["atoms"])
     out = tmp_path / "post"
-    p = run_script("pipeline.py", run_dir, "--geometry", "linear", "--out", out, "--solver", solver_binary)
+    p = run_script("pipeline.py", run_dir, "--out", out, "--solver", solver_binary)
     assert p.returncode == 0, p.stderr
     s = json.loads((out / "summary.json").read_text())
-    assert s["continuum"]["C_mm2"] == pytest.approx(0.0675, rel=0.02)
+    assert s["geometry"] == "linear" and s["slit"] == pytest.approx(0.025)
+    assert s["continuum"]["C_mm2"] == pytest.approx(0.0675, rel=0.06)
     assert s["continuum"]["solver"] == solver_binary
+    byq = s["continuum_by_quantity"]
+    assert set(byq) == {"bridge_liquid_content", "bridge_volume_mean"}
+    assert byq["bridge_volume_mean"]["C_mm2"] == pytest.approx(0.0675, rel=0.06)
     assert s["dt"] == pytest.approx(2e-4)
+    # the first window is the snapshot at t = 0, the rest split into 4
+    assert [w["snapshots"] for w in s["windows"]] == [1, 3, 3, 3, 2]
+    assert s["windows"][-1]["shear_text"] == "1.82-2 m of shear"
     cons = s["conservation"]
     assert cons["fix_id"] == "liquid" and cons["rows"] == 12
     assert cons["max_abs_relative_change"] == pytest.approx(2.5e-15, rel=1e-12)
-    assert cons["final_relative_change"] == pytest.approx(2.5e-15, rel=1e-12)
-    # the band centre is depleted, the initial window much less so
+    # the band centre is depleted, the initial window not
     assert 0.3 < s["depletion"]["value"] < 0.9
-    assert s["depletion"]["initial_window_value"] < 0.5 * s["depletion"]["value"]
-    assert len(s["depletion"]["per_height"]) == 7  # z = 3.5 ... 9.5 mm
+    assert abs(s["depletion"]["initial_window_value"]) < 0.05
     for name in ("bins.csv", "bins.png", "band.csv", "band.png", "continuum.csv", "continuum.json",
-                 "fig4.png", "fig2b.png"):
+                 "cost_bridge_liquid_content.csv", "cost_bridge_volume_mean.csv", "cost.png",
+                 "c_of_z_bridge_liquid_content.csv", "c_of_z.png", "trend.csv", "trend.png",
+                 "fig4.png", "fig2b.png", "fig4_C0.0675.png"):
         assert (out / name).stat().st_size > 100, name
-    assert "C = 0.06" in p.stdout and "depletion" in p.stdout and "f_liquid" in p.stdout
-    # the solution at the paper's C (the data's C) matches the data to round-off, far better
-    # than no transport at all
+    assert "C fitted to Q_b" in p.stdout and "C fitted to bridge liquid per volume" in p.stdout
+    assert "mm^2" in p.stdout and "depletion" in p.stdout and "f_liquid" in p.stdout
+    # C(z): every row above 3 mm, each near the generator's C
+    cz = s["c_of_z"]
+    assert [round(z * 1e3, 1) for z in cz["z"]] == [3.5, 4.5, 5.5, 6.5, 7.5, 8.5, 9.5]
+    assert np.median(cz["C_mm2"]) == pytest.approx(0.0675, rel=0.15)
+    # the fit compared at z >= 3 mm only
+    assert s["continuum"]["target_cells"] == 4 * 20 * 7
     cmp_ = s["continuum_compare"]
-    assert cmp_["C_mm2"] == pytest.approx(0.0675)
-    assert cmp_["relative_rms_residual"] < 1e-6
-    assert cmp_["rms_residual"] < 1e-4 * cmp_["rms_residual_no_transport"]
-    assert (out / "fig4_C0.0675.png").stat().st_size > 100
-    assert "continuum at C = 0.0675 mm^2" in p.stdout
+    assert cmp_["residual_over_no_transport"] < 0.5
 
 
-def test_pipeline_python_solver_other_fix_id_single_gz_file(tmp_path):
-    """Multi-snapshot gzip dumps, fix ID 'wet', no compiled solver: same C within 2 %."""
+def test_c_does_not_depend_on_the_bin_size(tmp_path, solver_binary):
+    """Grains at the erf velocity of their own position, Q made on a grid 8 x finer with the
+    exact rate (W = 4..7 mm, as in the linear cell). With |gamma_dot| from 1.25 mm velocity
+    bins (--rate-bin-mm, the default), C from 1.25 and 2.5 mm bins agrees within 6 % (measured:
+    5 %, what is left comes from binning Q itself) and with the generator's (6 %); from the
+    2.5 mm bins' own velocity differences (the old rate) C comes out a further 8 % or more
+    higher (measured: 7 %, 12 % over the 1.25 mm bins): the coarse central difference smooths
+    the band's peak."""
+    spec = synthetic.LinearSpec(seed=7, bin_a=1.25e-3, grains_per_bin=4, bridges_per_bin=6,
+                                width0=4e-3, width1=3e-3, n_snapshots=9)
+    synthetic.make_linear_run(str(tmp_path / "run"), spec)
+    C = {}
+    for bw, rate_bin in (("1.25", "1.25"), ("2.5", "1.25"), ("2.5", "2.5")):
+        s = pipeline.run_pipeline(pipeline.build_parser().parse_args(
+            [str(tmp_path / "run"), "--no-figures", "--no-c-of-z", "--bin-width-mm", bw, "--rate-bin-mm", rate_bin,
+             "--solver", solver_binary, "--out", str(tmp_path / ("p%s_%s" % (bw, rate_bin)))]))
+        C[bw, rate_bin] = s["continuum"]["C_mm2"]
+    assert C["2.5", "1.25"] / C["1.25", "1.25"] == pytest.approx(1.0, abs=0.06), C
+    for k in (("1.25", "1.25"), ("2.5", "1.25")):
+        assert C[k] == pytest.approx(0.0675, rel=0.06), C
+    assert C["2.5", "2.5"] > 1.08 * C["2.5", "1.25"], C
+
+
+def test_run_json_gives_the_slit_and_options_override(tmp_path, solver_binary):
+    """The slit of run.json (here 20 mm, like the reduced ring's R_s) is the band's reference
+    and fig2b's line; --slit-mm overrides it; no run.json: the cell default and a note."""
+    spec = synthetic.LinearSpec(seed=3, x_c=0.020, n_snapshots=5)
+    info = synthetic.make_linear_run(str(tmp_path / "run"), spec)
+    base = [str(tmp_path / "run"), "--no-figures", "--no-c-of-z", "--solver", solver_binary]
+    s = pipeline.run_pipeline(pipeline.build_parser().parse_args(base + ["--out", str(tmp_path / "a")]))
+    assert s["slit"] == pytest.approx(0.020) and s["band"]["slit"] == pytest.approx(0.020)
+    assert s["band"]["surface_centre"] == pytest.approx(0.020, abs=1e-3)
+    assert s["trend"]["band"] == [pytest.approx((0.015, 0.025))]
+    s = pipeline.run_pipeline(pipeline.build_parser().parse_args(base + ["--out", str(tmp_path / "b"),
+                                                                          "--slit-mm", "22"]))
+    assert s["slit"] == pytest.approx(0.022)
+    os.remove(os.path.join(str(tmp_path / "run"), "run.json"))
+    with pytest.raises(pipeline.PostError, match="give --geometry"):
+        pipeline.run_pipeline(pipeline.build_parser().parse_args(base + ["--out", str(tmp_path / "c")]))
+    s = pipeline.run_pipeline(pipeline.build_parser().parse_args(base + ["--out", str(tmp_path / "c"),
+                                                                          "--geometry", "linear"]))
+    assert s["slit"] == pytest.approx(0.025) and any("no run.json" in n for n in s["notes"])
+    assert info["spec"]["x_c"] == 0.020
+
+
+def test_q_b_and_bridge_liquid_fits_differ_when_bridges_multiply(tmp_path, solver_binary):
+    """In the second half of the run 3 bridges per bin share the liquid of 2 (the bridge-count
+    transient): Q_b falls by a third everywhere, the bridge liquid per volume still follows
+    the continuum equation with C = 0.0675 mm^2. Both fits are reported side by side: the
+    liquid fit recovers C (6 %), the Q_b fit explains far less of the change."""
+    spec = synthetic.LinearSpec(seed=5, bridges_per_bin=2, bridges_per_bin_late=3)
+    synthetic.make_linear_run(str(tmp_path / "run"), spec)
+    s = pipeline.run_pipeline(pipeline.build_parser().parse_args(
+        [str(tmp_path / "run"), "--no-figures", "--no-c-of-z", "--solver", solver_binary,
+         "--out", str(tmp_path / "a")]))
+    byq = s["continuum_by_quantity"]
+    assert s["continuum"]["quantity"] == "bridge_liquid_content"
+    assert byq["bridge_liquid_content"]["C_mm2"] == pytest.approx(0.0675, rel=0.06)
+    table = read_csv(str(tmp_path / "a" / "bins.csv"))
+    w = table["window"].astype(int)
+    qb = table["bridge_volume_mean"]
+    assert np.nanmean(qb[w == w.max()]) / np.nanmean(qb[w == w.min()]) == pytest.approx(2 / 3, rel=0.02)
+    assert byq["bridge_volume_mean"]["residual_over_no_transport"] > \
+        2 * byq["bridge_liquid_content"]["residual_over_no_transport"]
+
+
+def test_fig4_lines_are_the_continuums_own_prediction(tmp_path, linear_run, solver_binary):
+    """fig4 draws the fitted q as Q_b with the initial window's bridge density: changing the
+    simulation's Q_b (and bridge count) in the shown window leaves the lines unchanged."""
+    import figures
+    run_dir = os.path.dirname(linear_run["atoms"])
+    out = tmp_path / "post"
+    pipeline.run_pipeline(pipeline.build_parser().parse_args(
+        [run_dir, "--no-figures", "--no-c-of-z", "--solver", solver_binary, "--out", str(out)]))
+    bins = read_csv(str(out / "bins.csv"))
+    cont = read_csv(str(out / "continuum.csv"))
+    last = int(bins["window"].max())
+    m = cont["window"].astype(int) == last
+    dens = figures.bridge_density(bins, 0)
+    lines = figures.to_bridge_volume(cont["q_end"][m], cont["x"][m], cont["z"][m], dens)
+    first = bins["window"].astype(int) == 0
+    n0 = {(round(x * 1e7), round(z * 1e7)): nb / v for x, z, nb, v in
+          zip(bins["x"][first], bins["z"][first], bins["n_bridges"][first], bins["bin_volume"][first])}
+    expect = [q / n0[(round(x * 1e7), round(z * 1e7))] for q, x, z in zip(cont["q_end"][m], cont["x"][m], cont["z"][m])]
+    np.testing.assert_allclose(lines, expect, rtol=1e-12)
+    # the shown window's own Q_b and bridge count do not enter
+    bins2 = {k: v.copy() for k, v in bins.items()}
+    lw = bins2["window"].astype(int) == last
+    bins2["n_bridges"][lw] *= 3.0
+    bins2["bridge_volume_mean"][lw] *= 0.1
+    np.testing.assert_array_equal(figures.to_bridge_volume(cont["q_end"][m], cont["x"][m], cont["z"][m],
+                                                           figures.bridge_density(bins2, 0)), lines)
+
+
+# ------------------------------------------------------- the liquid file ---
+
+FIX_FILE_HEADER = ("# step time total_liquid bridge_liquid film_liquid bridges ruptures formations balance "
+                   "suction_pressure added removed lost_bridges\n")
+
+
+def test_fix_file_is_read_by_column_name(tmp_path):
+    """The 'file' output of fix liquid/bridge: header '# step time <full names>', extra columns
+    after suction_pressure tolerated; a cut last row skipped."""
+    path = tmp_path / "liquid.txt"
+    rows = [(1000, 0.0, 2.0e-9, 1.9e-9, 1.0e-10, 9800, 0, 0, 0.0, 0.0, 0, 0, 0),
+            (2000, 1e-3, 2.0e-9, 1.8e-9, 2.0e-10, 11000, 120, 1320, 3e-16, 0.0, 0, 0, 0),
+            (3000, 2e-3, 2.0e-9 * (1 - 4e-16), 1.85e-9, 1.5e-10, 13800, 300, 4300, -4e-16, 0.0, 0, 0, 0)]
+    path.write_text(FIX_FILE_HEADER + "".join(" ".join(repr(float(v)) for v in r) + "\n" for r in rows)
+                    + "4000 3e-3 2.0e-9\n")
+    d = runinfo.read_fix_file(str(path))
+    assert list(d["bridges"]) == [9800, 11000, 13800] and list(d["step"]) == [1000, 2000, 3000]
+    assert "lost_bridges" in d and "time" in d
+    c = runinfo.liquid_conservation(str(path))
+    assert c["form"] == "file" and c["rows"] == 3
+    assert c["max_abs_relative_change"] == 4e-16 and c["final_relative_change"] == -4e-16
+    assert c["relative_change_total"] == pytest.approx(-4e-16, rel=1e-3)
+    assert (c["bridges_first"], c["bridges_last"], c["bridges_max"]) == (9800, 13800, 13800)
+    bad = tmp_path / "bad.txt"
+    bad.write_text("# step time bridges\n1 0 5\n")
+    with pytest.raises(runinfo.PostError, match="no column total_liquid"):
+        runinfo.read_fix_file(str(bad))
+
+
+def test_old_liquid_log_of_fix_print_is_still_read(tmp_path):
+    """liquid.log of the older decks (fix print, title 'Step v_shear_disp f_liquid[1..8]',
+    a 'timestep' line first)."""
+    path = tmp_path / "liquid.log"
+    path.write_text("timestep 1e-6\nStep v_shear_disp f_liquid[1] f_liquid[2] f_liquid[3] f_liquid[4] "
+                    "f_liquid[5] f_liquid[6] f_liquid[7] f_liquid[8]\n"
+                    "100 0 2e-9 2e-9 0 9800 0 0 0 0\n200 1e-4 2e-9 1.9e-9 1e-10 9900 5 105 1e-16 0\n")
+    c = runinfo.liquid_conservation(str(path))
+    assert c["form"] == "fix print" and c["fix_id"] == "liquid" and c["rows"] == 2
+    assert c["max_abs_relative_change"] == 1e-16 and c["bridges_last"] == 9900
+
+
+def test_pipeline_takes_the_liquid_file_named_in_run_json(tmp_path, solver_binary):
+    """run.json's liquid_file wins over the log (the synthetic log's thermo says 100 bridges)."""
+    info = synthetic.make_linear_run(str(tmp_path / "run"), synthetic.LinearSpec(seed=2, n_snapshots=5))
+    run = tmp_path / "run"
+    (run / "liquid.txt").write_text(FIX_FILE_HEADER + "0 0 1e-9 1e-9 0 9800 0 0 0 0 1 2 3\n"
+                                    "100 1 1e-9 1e-9 0 13800 0 0 -2e-16 0 1 2 3\n")
+    rs = json.loads((run / "run.json").read_text())
+    rs["liquid_file"] = "liquid.txt"
+    (run / "run.json").write_text(json.dumps(rs))
+    s = pipeline.run_pipeline(pipeline.build_parser().parse_args(
+        [str(run), "--no-figures", "--no-c-of-z", "--solver", solver_binary, "--out", str(tmp_path / "p")]))
+    c = s["conservation"]
+    assert c["form"] == "file" and c["bridges_first"] == 9800 and c["bridges_last"] == 13800
+    assert "bridges: 9800 at the start, 13800 at the end" in pipeline.format_summary(s)
+    assert info["log"]
+
+
+def test_pipeline_other_fix_id_single_gz_file(tmp_path, solver_binary):
+    """Multi-snapshot gzip dumps, fix ID 'wet' (from run.json): same C within 6 %."""
     info = synthetic.make_linear_run(str(tmp_path / "run"), synthetic.LinearSpec(seed=4), per_file=False,
                                      gz=True, fix_id="wet")
     assert info["atoms"].endswith("atoms.dump.gz")
-    args = pipeline.build_parser().parse_args([str(tmp_path / "run"), "--geometry", "linear",
-                                               "--python-solver", "--liquid-fix", "wet", "--no-figures"])
+    args = pipeline.build_parser().parse_args([str(tmp_path / "run"), "--no-figures", "--no-c-of-z",
+                                               "--solver", solver_binary])
     s = pipeline.run_pipeline(args)
-    assert s["continuum"]["C_mm2"] == pytest.approx(0.0675, rel=0.02)
+    assert s["continuum"]["C_mm2"] == pytest.approx(0.0675, rel=0.06)
     assert s["conservation"]["fix_id"] == "wet"
-    assert "Python solver" in " ".join(s["notes"])
-    text = pipeline.format_summary(s)
-    assert "f_wet" in text and "C = " in text
+    assert "f_wet" in pipeline.format_summary(s)
 
 
-def test_circular_pipeline_end_to_end(tmp_path):
+def test_circular_pipeline_end_to_end(tmp_path, solver_binary):
     info = synthetic.make_circular_run(str(tmp_path / "run"))
     args = pipeline.build_parser().parse_args([str(tmp_path / "run"), "--geometry", "circular",
                                                "--bin-width-mm", "4", "--n-windows", "3", "--dt", "1e-4",
-                                               "--sector-angle", "0.0873", "--python-solver"])
+                                               "--sector-angle", "0.0873", "--solver", solver_binary,
+                                               "--no-c-of-z"])
     s = pipeline.run_pipeline(args)
     spec = info["spec"]
     band = s["band"]
@@ -75,10 +237,13 @@ def test_circular_pipeline_end_to_end(tmp_path):
     assert band["amplitude"] == pytest.approx(-spec["omega"], rel=0.05)
     assert band["surface_centre"] == pytest.approx(0.150, abs=1e-3)
     assert "law_surface_centre" in band
-    assert s["conservation"] is None and any("no log" in n for n in s["notes"])
+    assert s["conservation"] is None and any("no liquid file" in n for n in s["notes"])
     assert s["depletion"]["value"] > 0.2  # the generator's dip of 50 %
-    for name in ("fig3.png", "fig3.csv", "fig2b.png", "continuum.csv"):
+    for name in ("fig3.png", "profile.csv", "fig2b.png", "continuum.csv", "trend.csv"):
         assert os.path.getsize(os.path.join(str(tmp_path / "run" / "post"), name)) > 100
+    prof = read_csv(os.path.join(str(tmp_path / "run" / "post"), "profile.csv"))
+    k = int(np.argmin(prof["content"]))
+    assert prof["r"][k] == pytest.approx(0.150, abs=4e-3)
 
 
 def test_read_thermo_with_several_runs_and_warnings(tmp_path):
@@ -88,18 +253,23 @@ def test_read_thermo_with_several_runs_and_warnings(tmp_path):
         "WARNING: something\n100 10 2.0 1e-16\nLoop time of 1 on 1 procs\n"
         "timestep 5e-7\nStep Atoms KinEng f_fl[1] f_fl[7]\n100 10 0.1 2.0 1e-16\n200 10 0.1 2.0000000001 -4e-14\n"
         "Loop time of 2 on 1 procs\n")
-    blocks = pipeline.read_thermo_blocks(str(log))
+    blocks = runinfo.read_thermo_blocks(str(log))
     assert [b[1].shape for b in blocks] == [(2, 4), (2, 5)]
-    c = pipeline.liquid_conservation(str(log))
-    assert c["fix_id"] == "fl" and c["rows"] == 4
+    c = runinfo.liquid_conservation(str(log))
+    assert c["fix_id"] == "fl" and c["rows"] == 4 and c["form"] == "thermo"
     assert c["max_abs_relative_change"] == 4e-14 and c["final_relative_change"] == -4e-14
     assert c["relative_change_total"] == pytest.approx(5e-11, rel=1e-6)
-    assert pipeline.timestep_from_log(str(log)) == 5e-7
+    assert runinfo.timestep_from_log(str(log)) == 5e-7
     with pytest.raises(pipeline.PostError, match="no thermo block has the columns f_liquid"):
-        pipeline.liquid_conservation(str(log), "liquid")
+        runinfo.liquid_conservation(str(log), "liquid")
     log.write_text("Step Atoms\n0 1\n")
     with pytest.raises(pipeline.PostError, match="give --liquid-fix"):
-        pipeline.liquid_conservation(str(log))
+        runinfo.liquid_conservation(str(log))
+
+
+def test_truncated_thermo_names():
+    assert runinfo.untruncated_names(["Step", "liquid[1", "liquid[7", "c_x[2]"]) == \
+        ["Step", "f_liquid[1]", "f_liquid[7]", "c_x[2]"]
 
 
 def test_depletion_definition():
@@ -115,64 +285,21 @@ def test_depletion_definition():
     assert value == pytest.approx(expected, rel=1e-4)
 
 
-def test_pipeline_errors(tmp_path):
+def test_pipeline_errors(tmp_path, solver_binary):
     p = run_script("pipeline.py", tmp_path / "nothing", "--geometry", "linear")
     assert p.returncode == 1 and "not a folder" in p.stderr
     (tmp_path / "empty").mkdir()
-    p = run_script("pipeline.py", tmp_path / "empty", "--geometry", "linear")
+    p = run_script("pipeline.py", tmp_path / "empty", "--geometry", "linear", "--solver", solver_binary)
     assert p.returncode == 1 and "no atoms" in p.stderr
 
 
-def test_fit_uses_the_conserved_bridge_liquid_when_bridges_multiply(tmp_path):
-    """In the second half of the run 3 bridges per bin share the liquid of 2: Q_b falls by a third
-    everywhere, the bridge liquid per volume still follows the continuum equation with
-    C = 0.0675 mm^2. The default fit (bridge_liquid_content) recovers C; a fit of Q_b cannot
-    follow a global fall with a conservative equation: its relative residual is many times larger."""
-    spec = synthetic.LinearSpec(seed=5, bridges_per_bin_late=3)
-    synthetic.make_linear_run(str(tmp_path / "run"), spec)
-    base = [str(tmp_path / "run"), "--geometry", "linear", "--python-solver", "--no-figures"]
-    s = pipeline.run_pipeline(pipeline.build_parser().parse_args(base + ["--out", str(tmp_path / "a")]))
-    assert s["continuum"]["quantity"] == "bridge_liquid_content"
-    assert s["continuum"]["C_mm2"] == pytest.approx(0.0675, rel=0.02)
-    table = read_csv(str(tmp_path / "a" / "bins.csv"))
-    w = table["window"].astype(int)
-    qb = table["bridge_volume_mean"]
-    assert np.nanmean(qb[w == w.max()]) / np.nanmean(qb[w == w.min()]) == pytest.approx(2 / 3, rel=0.02)
-    s_qb = pipeline.run_pipeline(pipeline.build_parser().parse_args(
-        base + ["--out", str(tmp_path / "b"), "--fit-quantity", "bridge_volume_mean"]))
-    bin_volume = spec.bin_a * spec.bin_z * spec.ly
-    rel_liquid = s["continuum"]["rms_residual"] / (spec.q0 * spec.bridges_per_bin / bin_volume)
-    rel_qb = s_qb["continuum"]["rms_residual"] / spec.q0
-    assert rel_qb > 5 * rel_liquid, (rel_qb, rel_liquid)
-
-
-def test_initial_snapshot_window(tmp_path, linear_run):
-    """--initial-snapshot: the first window is the first snapshot alone (t = 0), the other 11
-    snapshots make 3 windows; C is still the generator's."""
-    run_dir = os.path.dirname(linear_run["atoms"])
-    args = pipeline.build_parser().parse_args([run_dir, "--geometry", "linear", "--python-solver", "--no-figures",
-                                               "--initial-snapshot", "--out", str(tmp_path / "post")])
-    s = pipeline.run_pipeline(args)
-    w = s["windows"]
-    assert [x["snapshots"] for x in w] == [1, 4, 4, 3]
-    assert w[0]["steps"] == [linear_run["steps"][0]] * 2
-    assert s["continuum"]["C_mm2"] == pytest.approx(0.0675, rel=0.02)
+def test_initial_snapshot_windows():
     assert pipeline.initial_snapshot_windows([0, 10, 20, 30, 40], 3) == "0:0,10:20,30:40"
     with pytest.raises(pipeline.PostError):
         pipeline.initial_snapshot_windows([0, 10], 3)
 
 
-def test_fit_all_windows(tmp_path, linear_run, solver_binary):
-    """--fit-all-windows: C fitted to the 3 later windows at once is the generator's (2 %); each
-    window's residual is far below its no-transport residual; the C++ solver draws the lines."""
-    run_dir = os.path.dirname(linear_run["atoms"])
-    out = tmp_path / "post"
-    p = run_script("pipeline.py", run_dir, "--geometry", "linear", "--fit-all-windows", "--initial-snapshot",
-                   "--no-figures", "--out", out, "--solver", solver_binary)
-    assert p.returncode == 0, p.stderr
-    c = json.loads((out / "summary.json").read_text())["continuum"]
-    assert c["fit"] == "all windows" and c["solver"] == solver_binary
-    assert c["C_mm2"] == pytest.approx(0.0675, rel=0.02)
-    assert [w["window"] for w in c["per_window"]] == [1, 2, 3]
-    for w in c["per_window"]:
-        assert w["rms_residual"] < 0.05 * w["rms_residual_no_transport"]
+def test_every_option_shows_its_default():
+    """Issue 10: help texts with defaults (ArgumentDefaultsHelpFormatter)."""
+    text = pipeline.build_parser().format_help()
+    assert "(default: 2.5)" in text and "(default: 3.0)" in text and "(default: 5)" in text

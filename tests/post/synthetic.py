@@ -2,14 +2,18 @@
 """Synthetic split-bottom runs for testing the post-processing chain.
 
 ``linear`` writes a linear-cell run folder: atoms and bridges dumps (per-file
-or one multi-snapshot file, plain or gzip) and a LIGGGHTS-style log with the
-thermo columns of fix liquid/bridge. Grains are placed at random inside every
-bin (``grains_per_bin`` per bin and snapshot) and move with the erf velocity
-v_y = (V/2) erf((x - x_c)/W(z)) evaluated at their bin's centre, so that the
-binned velocity field is known exactly. The bridge volumes of a snapshot at
-time t are Q(x, z, t), the solution of the continuum equation with a known C
-(Python reference solver) from a uniform Q0, using |gamma_dot| of that binned
-velocity field: the chain bin -> fit C must give back C.
+or one multi-snapshot file, plain or gzip), a LIGGGHTS-style log with the
+thermo columns of fix liquid/bridge and the run.json a deck writes. Grains are
+placed at random inside every bin (``grains_per_bin`` per bin and snapshot)
+and move with the erf velocity v_y = (V/2) erf((x - x_c)/W(z)) at their own
+position (``exact_velocity``; else at their bin's centre, so that the binned
+velocity field is known exactly). The bridge volumes of a snapshot at time t
+are Q(x, z, t) at the bridge's position, the solution of the continuum equation
+with a known C (the tests' oracle solver) from a uniform Q0 on a grid
+``fine_a`` x ``fine_z`` times finer than the bins, with the exact |gamma_dot|
+of the erf field at the fine cell centres (``exact_velocity``; else on the bins
+with |gamma_dot| of the binned field): the chain bin -> fit C must give back C,
+for any bin size that resolves the band.
 
 ``circular`` writes a circular-cell sector with omega(r, z) an erf profile
 and bridge volumes with a prescribed depletion dip in the band (M2: deep,
@@ -22,6 +26,7 @@ meaningful. c_liquid of a grain = half the volume of each of its bridges
 
 import argparse
 import gzip
+import json
 import math
 import os
 import sys
@@ -32,7 +37,7 @@ from scipy.spatial import cKDTree
 from scipy.special import erf
 
 import bin_liquid
-import continuum
+import fv_oracle
 from postutil import run_main
 
 ATOM_HEADER = "id type x y z vx vy vz radius c_liquid"
@@ -47,10 +52,10 @@ class LinearSpec:
     lz: float = 0.010
     bin_a: float = 2.5e-3
     bin_z: float = 1.0e-3
-    grains_per_bin: int = 2
-    bridges_per_bin: int = 2
+    grains_per_bin: int = 6
+    bridges_per_bin: int = 3
     x_c: float = 0.025
-    width0: float = 2.0e-3      # W at z = 0
+    width0: float = 3.0e-3      # W at z = 0
     width1: float = 3.0e-3      # W grows by this much up to z = lz
     wall_speed: float = 0.1     # V: halves at -V/2 and +V/2
     dt: float = 2e-4
@@ -66,9 +71,24 @@ class LinearSpec:
     # sheared packing, where new contacts add bridges)
     bridges_per_bin_late: int = 0
     seed: int = 1
+    exact_velocity: bool = True  # grains at the erf velocity of their own position
+    fine_a: int = 8              # Q made on a grid this much finer in x (exact_velocity) ...
+    fine_z: int = 2              # ... and in z
+    label: str = "synthetic"
 
     def width(self, z):
         return self.width0 + self.width1 * np.asarray(z) / self.lz
+
+    def velocity(self, x, z):
+        return 0.5 * self.wall_speed * erf((np.asarray(x) - self.x_c) / self.width(z))
+
+    def rate(self, x, z):
+        """Exact |gamma_dot| = sqrt((dv/dx)^2 + (dv/dz)^2) of the erf field."""
+        w = self.width(z)
+        s = (np.asarray(x) - self.x_c) / w
+        gx = self.wall_speed / (w * math.sqrt(math.pi)) * np.exp(-s * s)
+        gz = -gx * s * self.width1 / self.lz
+        return np.hypot(gx, gz)
 
     def steps(self):
         return np.rint(np.linspace(0, self.total_steps, self.n_snapshots)).astype(int)
@@ -219,17 +239,39 @@ def linear_fields(spec):
     v = 0.5 * spec.wall_speed * erf((ac - spec.x_c) / spec.width(zc))
     g, _, _ = bin_liquid.strain_rate(grid, v)
     active = zc > spec.z_min
-    problem = continuum.FVProblem("linear", grid.a_centres, grid.z_centres, np.full(v.shape, spec.q0),
+    problem = fv_oracle.FVProblem("linear", grid.a_centres, grid.z_centres, np.full(v.shape, spec.q0),
                                   [(1.0, g)], active)
     return grid, v, g, problem
 
 
-def make_linear_run(outdir, spec=None, per_file=True, gz=False, fix_id="liquid", log=True):
+def fine_problem(spec):
+    """The fine grid's FVProblem with the exact rate (exact_velocity), its bin_liquid Grid."""
+    fg = bin_liquid.Grid("linear", bin_liquid.uniform_edges(0.0, spec.lx, spec.bin_a / spec.fine_a),
+                         bin_liquid.uniform_edges(0.0, spec.lz, spec.bin_z / spec.fine_z), spec.ly)
+    ac, zc = np.meshgrid(fg.a_centres, fg.z_centres, indexing="ij")
+    g = spec.rate(ac, zc)
+    # the domain: the bins above z_min (as the pipeline's solve), in whole bins
+    zbin = np.floor(zc / spec.bin_z) * spec.bin_z + 0.5 * spec.bin_z
+    active = zbin > spec.z_min
+    return fg, fv_oracle.FVProblem("linear", fg.a_centres, fg.z_centres, np.full(g.shape, spec.q0),
+                                   [(1.0, g)], active)
+
+
+def write_run_json(outdir, info):
+    with open(os.path.join(outdir, "run.json"), "w") as fh:
+        json.dump(info, fh, indent=2)
+
+
+def make_linear_run(outdir, spec=None, per_file=True, gz=False, fix_id="liquid", log=True, run_json=True):
     """Write a synthetic linear-cell run into ``outdir``; return a dict of facts."""
     spec = spec or LinearSpec()
     os.makedirs(outdir, exist_ok=True)
     rng = np.random.default_rng(spec.seed)
     grid, v, g, problem = linear_fields(spec)
+    if spec.exact_velocity:
+        fgrid, problem = fine_problem(spec)
+    else:
+        fgrid = grid
     steps = spec.steps()
     box = [(0.0, spec.lx), (0.0, spec.ly), (0.0, spec.lz)]
     atoms_w = DumpWriter(outdir, "atoms", per_file, gz)
@@ -238,23 +280,25 @@ def make_linear_run(outdir, spec=None, per_file=True, gz=False, fix_id="liquid",
     for step in steps:
         t = step * spec.dt
         if t > 0:
-            prob = continuum.FVProblem("linear", problem.a, problem.z, problem.q0, [(t, g)], problem.active)
-            q = continuum.solve(prob, spec.c_mm2 * continuum.MM2, steps=400)
+            prob = fv_oracle.FVProblem("linear", problem.a, problem.z, problem.q0,
+                                       [(t, problem.segments[0][1])], problem.active)
+            q = fv_oracle.solve(prob, spec.c_mm2 * fv_oracle.MM2, steps=400)
             q = np.where(problem.active, q, spec.q0)
         else:
-            q = np.full(v.shape, spec.q0)
+            q = np.full(problem.q0.shape, spec.q0)
         q_fields.append(q)
         gx, gz_, gy, gflat = _random_in_bins(rng, grid, spec.grains_per_bin, 0.0, spec.ly)
         n = len(gx)
         radius = 0.735e-3 + rng.random(n) * (0.925e-3 - 0.735e-3)
         ids = rng.permutation(n) + 1
-        vy = v.ravel()[gflat]
+        vy = spec.velocity(gx, gz_) if spec.exact_velocity else v.ravel()[gflat]
         gpos = np.column_stack([gx, gy, gz_])
         per_bin = spec.bridges_per_bin
         if spec.bridges_per_bin_late and 2 * step > spec.total_steps:
             per_bin = spec.bridges_per_bin_late
         bx, bz, by, bflat = _random_in_bins(rng, grid, per_bin, 0.0, spec.ly)
-        vol = q.ravel()[bflat] * spec.bridges_per_bin / per_bin
+        qflat, _ = fgrid.locate(bx, bz)
+        vol = q.ravel()[qflat] * spec.bridges_per_bin / per_bin
         if spec.volume_noise:
             vol = vol * (1 + spec.volume_noise * rng.standard_normal(len(vol)))
         rows_b, nn = _bridge_rows(rng, np.column_stack([bx, by, bz]), vol, gpos, ids, radius)
@@ -270,6 +314,14 @@ def make_linear_run(outdir, spec=None, per_file=True, gz=False, fix_id="liquid",
     if log:
         write_log(os.path.join(outdir, "log.liggghts"), steps, totals, rel, spec.dt, fix_id,
                   spec.grains_per_bin * grid.shape[0] * grid.shape[1])
+    if run_json:
+        write_run_json(outdir, {"deck": "synthetic.py", "geometry": "linear", "label": spec.label,
+                                "lx": spec.lx, "ly": spec.ly, "height": spec.lz, "slit": spec.x_c,
+                                "speed": spec.wall_speed, "dt": spec.dt,
+                                "shear_per_step": spec.dt * spec.wall_speed, "shear_unit": "m",
+                                "fix_id": fix_id, "atoms_dump": os.path.basename(atoms_w.pattern),
+                                "bridges_dump": os.path.basename(bridges_w.pattern),
+                                "log": "log.liggghts"})
     return {"spec": asdict(spec), "steps": steps.tolist(), "grid": grid, "velocity": v, "gamma_dot": g,
             "q_fields": q_fields, "totals": totals, "rel_changes": rel,
             "atoms": atoms_w.pattern, "bridges": bridges_w.pattern,
