@@ -1,6 +1,7 @@
 """Shared fixtures of the post-processing tests.
 
-The tools live in <repo>/post (plain scripts, importable as modules). The C++
+The tools live in <repo>/post (plain scripts, importable as modules); the test data
+generator (synthetic.py) and the oracle solver (fv_oracle.py) live here. The C++
 solver is taken from $LIQUID_CONTINUUM (set by CTest); without it the tests of
 the binary are skipped, the Python reference solver is still tested.
 """
@@ -36,6 +37,14 @@ def linear_run(tmp_path_factory):
     """A synthetic linear-cell run (gzip, one file per snapshot) and its facts."""
     d = tmp_path_factory.mktemp("linear_run")
     return synthetic.make_linear_run(str(d), per_file=True, gz=True)
+
+
+@pytest.fixture(scope="session")
+def linear_run_binned(tmp_path_factory):
+    """The same with every grain at the erf velocity of its bin centre: the binned velocity
+    field is known exactly (tests of binning and band fits)."""
+    d = tmp_path_factory.mktemp("linear_run_binned")
+    return synthetic.make_linear_run(str(d), synthetic.LinearSpec(exact_velocity=False), per_file=True, gz=True)
 
 
 def run_script(name, *args, cwd=None):

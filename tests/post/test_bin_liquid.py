@@ -186,11 +186,11 @@ def test_windows_average_their_own_snapshots(tmp_path):
     assert [r.atom_steps for r in res] == [[0, 100], [200, 300]]
 
 
-def test_command_line_writes_csv_and_png(tmp_path, linear_run):
+def test_command_line_writes_csv_and_png(tmp_path, linear_run_binned):
     out = tmp_path / "bins.csv"
     png = tmp_path / "bins.png"
-    p = run_script("bin_liquid.py", "--geometry", "linear", "--atoms", linear_run["atoms"],
-                   "--bridges", linear_run["bridges"], "--windows", "0:20000,80000:",
+    p = run_script("bin_liquid.py", "--geometry", "linear", "--atoms", linear_run_binned["atoms"],
+                   "--bridges", linear_run_binned["bridges"], "--windows", "0:20000,80000:",
                    "--dt", "2e-4", "--wall-speed", "0.1", "--csv", out, "--png", png)
     assert p.returncode == 0, p.stderr
     t = read_csv(str(out))
@@ -203,8 +203,30 @@ def test_command_line_writes_csv_and_png(tmp_path, linear_run):
     np.testing.assert_allclose(t["time_mean"], t["step_mean"] * 2e-4, rtol=1e-9)
     # the binned velocity is the erf of the generator at the bin centres
     last = t["window"] == 1
-    np.testing.assert_allclose(t["velocity"][last], linear_run["velocity"].ravel(), rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(t["velocity"][last], linear_run_binned["velocity"].ravel(), rtol=1e-9, atol=1e-12)
     assert os.path.getsize(png) > 10000
-    bad = run_script("bin_liquid.py", "--geometry", "linear", "--atoms", linear_run["atoms"],
+    bad = run_script("bin_liquid.py", "--geometry", "linear", "--atoms", linear_run_binned["atoms"],
                      "--windows", "5:1", "--csv", out)
     assert bad.returncode == 1 and "error: window '5:1': TO is before FROM" in bad.stderr
+
+
+def test_refined_rate_keeps_the_peak_of_a_narrow_band(tmp_path):
+    """v_y = (V/2) erf((x - x_c)/W), W = 2 mm, 2.5 mm bins with x_c on a bin edge (as at the
+    slit): the bins' own central difference spans 5 mm and misses the peak (> 10 % low in
+    the two bins at the band centre); from velocity bins 8 x finer, the grain-weighted
+    mean over each bin of the fine rate is the bin average of dv/dx, (v(x_hi) - v(x_lo))/dx,
+    within 3 %. The coarse rate is kept as gamma_dot_coarse."""
+    from scipy.special import erf
+    V, W, xc = 0.1, 2e-3, 0.025
+    rows = _lattice_atoms((0, 0), (0.05, 0.004), 16, 2.5e-3, 1e-3, 0.004,
+                          lambda x, z: 0.5 * V * erf((x - xc) / W))
+    write_dump(tmp_path / "a.dump", [(0, ATOMS, rows)], box=((0, 0.05), (0, 0.004), (0, 0.004)))
+    grid, (res,) = bin_run(BinSettings(geometry="linear", rate_refine=8), atoms=str(tmp_path / "a.dump"))
+    f = res.fields
+    e = grid.a_edges
+    exact = 0.5 * V * (erf((e[1:] - xc) / W) - erf((e[:-1] - xc) / W)) / np.diff(e)
+    centre = [9, 10]  # the bins 22.5-25 and 25-27.5 mm
+    np.testing.assert_allclose(f["gamma_dot"][centre, 1], exact[centre], rtol=0.03)
+    assert np.all(f["gamma_dot_coarse"][centre, 1] < 0.9 * exact[centre])  # 16 % low
+    band = np.abs(grid.a_centres - xc) < 6e-3
+    np.testing.assert_allclose(f["gamma_dot"][band, 1], exact[band], rtol=0.03)

@@ -6,43 +6,58 @@ import os
 import numpy as np
 import pytest
 
-import dumpio
+import bin_liquid
 import figures
 import synthetic
 from conftest import run_script, write_dump
-from postutil import read_csv
+from postutil import read_csv, write_csv
 
 BRIDGES = ["c_br[%d]" % k for k in range(1, 10)]
 
 
-def test_liquid_profile_is_bridge_liquid_per_sample_volume(tmp_path):
-    """Known bridges in a 0.1 rad sector: content = sum V / (ring area x height x sector)."""
+def bridge_records(bridges, geometry="circular", a_range=(0.100, 0.180), bin_a=4e-3, z_range=(0.0, 0.015),
+                   sector=0.0873):
+    """Per-snapshot bridge sums of a run's bridge dumps on a bin_liquid grid (one read)."""
+    st = bin_liquid.BinSettings(geometry=geometry, bin_a=bin_a, bin_z=1e-3, a_range=a_range, z_range=z_range,
+                                sector_angle=sector)
+    recs = {}
+    grid, _ = bin_liquid.bin_run(st, None, bridges, bridge_records_out=recs)
+    return grid, recs
+
+
+def test_radial_profile_is_bridge_liquid_per_sample_volume(tmp_path):
+    """Known bridges in a 0.1 rad sector: content = sum V / (ring area x height x sector), over
+    the rows above z_min up to the highest row with a bridge (3..11 mm here)."""
     rows = []
-    for r, z, v in ((0.105, 0.005, 1e-10), (0.107, 0.010, 3e-10), (0.115, 0.008, 2e-10),
+    for r, z, v in ((0.105, 0.005, 1e-10), (0.107, 0.0105, 3e-10), (0.115, 0.008, 2e-10),
                     (0.105, 0.002, 7e-10)):  # the last one is below z_min
         for phi in (0.0, 0.1):
             rows.append([1, 2, r * math.cos(phi), r * math.sin(phi), z, v, 0, 0, 0])
     write_dump(tmp_path / "b.dump", [(0, BRIDGES, rows)], kind="local")
-    snaps = list(dumpio.read_bridges(str(tmp_path / "b.dump")))
+    grid, recs = bridge_records([str(tmp_path / "b.dump")], a_range=(0.10, 0.12), bin_a=0.01,
+                                z_range=(0.0, 0.012), sector=0.1)
+    t = bin_liquid.radial_profile_table(grid, recs, z_min=0.0034)
+    height = 0.011 - 0.003
     edges = np.array([0.10, 0.11, 0.12])
-    content, z_top, sector = figures.liquid_profile(snaps, edges, z_min=0.0034)
-    assert z_top == pytest.approx(0.010) and sector == pytest.approx(0.1)
-    height = 0.010 - 0.0034
     ring = 0.5 * 0.1 * (edges[1:] ** 2 - edges[:-1] ** 2)
-    np.testing.assert_allclose(content, [8e-10 / (ring[0] * height), 4e-10 / (ring[1] * height)], rtol=1e-12)
+    np.testing.assert_allclose(t["content"], [8e-10 / (ring[0] * height), 4e-10 / (ring[1] * height)], rtol=1e-12)
+    np.testing.assert_allclose(t["distance_from_outer_wall"], [0.015, 0.005], rtol=1e-12)
 
 
 def test_fig3_m2_is_more_depleted_than_m1(tmp_path):
     """Generator dips of 50 % (M2) and 10 % (M1): the profiles show them (abs. 0.06), and the
-    content far from the band is the generator's bridge density x 2e-11 m^3 (5 %)."""
+    content far from the band is the generator's bridge density x 2e-11 m^3 (5 %); two M2
+    runs are drawn as their mean with error bars."""
     spec = synthetic.CircularSpec(n_snapshots=2, bridges_per_bin=12)
-    m2a = synthetic.make_circular_run(str(tmp_path / "m2a"), spec, depletion=0.5)
     spec_b = synthetic.CircularSpec(n_snapshots=2, bridges_per_bin=12, seed=5)
-    m2b = synthetic.make_circular_run(str(tmp_path / "m2b"), spec_b, depletion=0.5)
-    m1 = synthetic.make_circular_run(str(tmp_path / "m1"), spec, depletion=0.1)
+    csvs = {}
+    for name, sp_, dep in (("m2a", spec, 0.5), ("m2b", spec_b, 0.5), ("m1", spec, 0.1)):
+        info = synthetic.make_circular_run(str(tmp_path / name), sp_, depletion=dep)
+        grid, recs = bridge_records([info["bridges"]], bin_a=5e-3)
+        csvs[name] = str(tmp_path / (name + ".csv"))
+        write_csv(csvs[name], bin_liquid.radial_profile_table(grid, recs, z_min=0.0, last=2))
     out, csv = tmp_path / "fig3.png", tmp_path / "fig3.csv"
-    p = run_script("figures.py", "fig3", "--m2", m2a["bridges"], "--m2", m2b["bridges"], "--m1", m1["bridges"],
-                   "--last", "2", "--bin-mm", "5", "--sector-angle", "0.0873", "--z-top-mm", "15",
+    p = run_script("figures.py", "fig3", "--m2", csvs["m2a"], csvs["m2b"], "--m1", csvs["m1"],
                    "--out", out, "--csv", csv)
     assert p.returncode == 0, p.stderr
     assert out.stat().st_size > 20000
@@ -103,35 +118,51 @@ def test_trend_ratios_follow_the_dip_and_the_bridge_number(tmp_path):
     """A run with a 50 % dip at R_c (M2) and a uniform one (M1): the band/outside liquid ratio
     over the bridge-number ratio is the area-weighted dip of the generator in the band (M2,
     0.02) and exactly 1 (M1, equal volumes); the bridge-number ratio is 1 within counting noise;
-    the x axis is the shear per step times the steps."""
+    figures.py trend draws the tables."""
     spec = synthetic.CircularSpec(n_snapshots=3, bridges_per_bin=12)
-    m2 = synthetic.make_circular_run(str(tmp_path / "m2"), spec, depletion=0.5)
-    m1 = synthetic.make_circular_run(str(tmp_path / "m1"), spec, depletion=0.0)
-    out, csv = tmp_path / "trend.png", tmp_path / "trend.csv"
-    p = run_script("figures.py", "trend", "--geometry", "circular", "--run", "M2=" + m2["bridges"],
-                   "--run", "M1=" + m1["bridges"], "--band-mm", "147:153", "--outside-mm", "100:130,170:180",
-                   "--z-min-mm", "0", "--shear-per-step", 1e-4 / 600, "--shear-label", "turns",
-                   "--out", out, "--csv", csv)
+    tabs = {}
+    for name, dep in (("M2", 0.5), ("M1", 0.0)):
+        info = synthetic.make_circular_run(str(tmp_path / name), spec, depletion=dep)
+        grid, recs = bridge_records([info["bridges"]], bin_a=2e-3)
+        t = bin_liquid.band_ratio_table(grid, recs, [(0.146, 0.154)], [(0.100, 0.130), (0.170, 0.180)], 0.0)
+        t["shear"] = t["step"] * 1e-4 / 600
+        tabs[name] = t
+        write_csv(str(tmp_path / (name + ".csv")), t)
+    # the bins whose centres lie in 146..154 mm: 146..154 mm
+    rr = np.linspace(0.146, 0.154, 2001)
+    expected = 1 - 0.5 * np.sum(rr * np.exp(-((rr - spec.r_c) / spec.dip_width) ** 2)) / np.sum(rr)
+    m2, m1 = tabs["M2"], tabs["M1"]
+    assert len(m2["step"]) == len(m1["step"]) == 3
+    assert m2["liquid_ratio"] / m2["bridge_ratio"] == pytest.approx(np.full(3, expected), abs=0.02)
+    assert m1["liquid_ratio"] == pytest.approx(m1["bridge_ratio"], rel=1e-12)
+    assert np.concatenate([m1["bridge_ratio"], m2["bridge_ratio"]]) == pytest.approx(np.ones(6), abs=0.15)
+    out = tmp_path / "trend.png"
+    p = run_script("figures.py", "trend", "--run", "M2=%s" % (tmp_path / "M2.csv"),
+                   "--run", "M1=%s" % (tmp_path / "M1.csv"), "--shear-label", "shear [turns]", "--out", out)
     assert p.returncode == 0, p.stderr
     assert out.stat().st_size > 20000
-    t = read_csv(str(csv))
-    rr = np.linspace(0.147, 0.153, 2001)
-    expected = 1 - 0.5 * np.sum(rr * np.exp(-((rr - spec.r_c) / spec.dip_width) ** 2)) / np.sum(rr)
-    m2_rows, m1_rows = t["run"] == 0, t["run"] == 1
-    assert m2_rows.sum() == m1_rows.sum() == 3
-    assert t["liquid_ratio"][m2_rows] / t["bridge_ratio"][m2_rows] == pytest.approx(
-        np.full(3, expected), abs=0.02)
-    assert t["liquid_ratio"][m1_rows] == pytest.approx(t["bridge_ratio"][m1_rows], rel=1e-12)
-    assert t["bridge_ratio"] == pytest.approx(np.ones(6), abs=0.15)
-    assert t["shear"][m2_rows][-1] == pytest.approx(spec.total_steps * 1e-4 / 600)
 
 
-def test_trend_rejects_bad_ranges(tmp_path):
-    m1 = synthetic.make_circular_run(str(tmp_path / "m1"), synthetic.CircularSpec(n_snapshots=1), depletion=0.0)
+def test_trend_and_ranges_reject_bad_input(tmp_path):
     for band in ("153:147", "150", "a:b"):
-        p = run_script("figures.py", "trend", "--geometry", "circular", "--run", "M1=" + m1["bridges"],
-                       "--band-mm", band, "--outside-mm", "100:130", "--out", tmp_path / "t.png")
-        assert p.returncode != 0 and "--band-mm" in p.stderr and "Traceback" not in p.stderr, p.stderr
-    p = run_script("figures.py", "trend", "--geometry", "circular", "--run", m1["bridges"],
-                   "--band-mm", "147:153", "--outside-mm", "100:130", "--out", tmp_path / "t.png")
-    assert p.returncode != 0 and "LABEL=GLOB" in p.stderr, p.stderr
+        with pytest.raises(figures.PostError, match="--band-mm"):
+            figures.parse_ranges(band, "--band-mm")
+    p = run_script("figures.py", "trend", "--run", "no_label.csv", "--out", tmp_path / "t.png")
+    assert p.returncode != 0 and "LABEL=trend.csv" in p.stderr, p.stderr
+    grid = bin_liquid.Grid("linear", np.linspace(0, 0.05, 21), np.linspace(0, 0.01, 11), 0.01)
+    with pytest.raises(figures.PostError, match="holds no bin centre"):
+        bin_liquid.band_ratio_table(grid, {}, [(0.06, 0.07)], [(0.0, 0.01)], 0.0)
+
+
+def test_cost_and_c_of_z_figures(tmp_path):
+    c = np.logspace(-4, 1, 21)
+    write_csv(str(tmp_path / "cost.csv"), {"C_mm2": c, "cost": (np.log10(c / 0.1)) ** 2,
+                                           "rms_residual": np.abs(np.log10(c / 0.1)),
+                                           "relative_rms_residual": np.minimum(1, np.abs(np.log10(c / 0.1)))})
+    write_csv(str(tmp_path / "cz.csv"), {"z": np.array([0.0035, 0.0045]), "C_mm2": np.array([0.1, 0.2]),
+                                         "at_range_edge": np.array([0.0, 1.0])})
+    p = run_script("figures.py", "cost", "--profile", "Q_b=%s" % (tmp_path / "cost.csv"), "--out", tmp_path / "c.png")
+    assert p.returncode == 0, p.stderr
+    p = run_script("figures.py", "c-of-z", "--csv", tmp_path / "cz.csv", "--out", tmp_path / "z.png")
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "c.png").stat().st_size > 10000 and (tmp_path / "z.png").stat().st_size > 10000

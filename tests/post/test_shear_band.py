@@ -65,15 +65,15 @@ def test_literature_law_and_power_law():
     assert shear_band.power_law_exponent(z, 3.0 * z ** (2 / 3)) == pytest.approx(2 / 3, rel=1e-10)
 
 
-def test_command_line_on_synthetic_bins(tmp_path, linear_run):
+def test_command_line_on_synthetic_bins(tmp_path, linear_run_binned):
     bins = tmp_path / "bins.csv"
-    p = run_script("bin_liquid.py", "--geometry", "linear", "--atoms", linear_run["atoms"],
+    p = run_script("bin_liquid.py", "--geometry", "linear", "--atoms", linear_run_binned["atoms"],
                    "--n-windows", "2", "--csv", bins, "--png", "")
     assert p.returncode == 0, p.stderr
     p = run_script("shear_band.py", bins, "--csv", tmp_path / "band.csv", "--png", tmp_path / "band.png")
     assert p.returncode == 0, p.stderr
     t = read_csv(str(tmp_path / "band.csv"))
-    spec = linear_run["spec"]
+    spec = linear_run_binned["spec"]
     assert list(t) == list(shear_band.CSV_COLUMNS)
     assert np.all(t["ok"] == 1)
     # the generator's W(z) = W0 + W1 z / Lz at the bin centres, x_c = 25 mm, V = 0.1 m/s
