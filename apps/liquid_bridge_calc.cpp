@@ -1,6 +1,6 @@
 // liquid-bridge-calc: capillary force, Laplace pressure and rupture distance of
 // single pendular bridges, one table row per bridge. Documentation:
-// doc/liquid-bridge-calc.md. Physics: physics.md sections 1 and 2.
+// doc/liquid-bridge-calc.md. Physics: doc/physics.md sections 1 and 2.
 //
 // stdin : header "R1 R2 volume separation theta_deg gamma", then rows (SI,
 //         degrees), tab- or space-separated; blank lines and '#' lines skipped.
@@ -210,13 +210,13 @@ Result compute(const Row& row, capillary::RuptureLaw rupture) {
   Result r;
   r.rupture_distance = capillary::rupture_distance(rupture, p, V);
   if (!(V > 0.0)) return r;  // no liquid, no bridge
-  // Willett columns: the bridge lives while s < s_c (physics.md section 1).
+  // Willett columns: the bridge lives while s < s_c (doc/physics.md section 1).
   if (s < r.rupture_distance) {
     r.force_willett = capillary::willett_force(p, V, s);
     r.force_willett_simple = capillary::willett_simple_force(p, V, s);
   }
   // Laplace columns: the Young-Laplace bridge exists up to its own largest gap
-  // (physics.md section 2), independent of the rupture law above.
+  // (doc/physics.md section 2), independent of the rupture law above.
   const auto& table = capillary::LaplaceTable::for_contact_angle(p.theta);
   if (s < table.max_separation(p, V)) {
     r.force_laplace = table.force(p, V, s);

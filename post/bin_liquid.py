@@ -43,7 +43,7 @@ from postutil import (PostError, add_progress_options, parse_range, parse_window
 
 GEOMETRIES = ("linear", "circular")
 
-#: Default dimensions of the cells [m] (physics.md section 4).
+#: Default dimensions of the cells [m] (doc/physics.md section 4).
 LINEAR_SLIT = 0.025
 CIRCULAR_R_INNER = 0.100
 CIRCULAR_R_SLIT = 0.150

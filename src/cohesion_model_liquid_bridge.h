@@ -3,7 +3,7 @@
 //
 // The bridge's liquid volume lives in the contact history
 // ("liquidBridgeVolume", 0 = no bridge). This model only reads it and applies
-// the force (physics.md section 1); forming, rupturing and redistributing
+// the force (doc/physics.md section 1); forming, rupturing and redistributing
 // bridges is fix liquid/bridge's bookkeeping (fix_liquid_bridge.h), which runs
 // after the forces every step. Walls are hydrophobic: wall contacts never
 // hold liquid, so in `fix wall/gran` the model does nothing.

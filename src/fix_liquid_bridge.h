@@ -6,7 +6,7 @@
 // s_c and hands their liquid to the grains' other bridges, forms bridges at
 // new contacts, and (mu > 0) lets liquid flow between bridges of a grain
 // (model M2, migration), or sets all bridges to one Laplace pressure (model
-// M1, suction). physics.md sections 3 and 5; doc/fix_liquid_bridge.md.
+// M1, suction). doc/physics.md sections 3 and 5; doc/fix_liquid_bridge.md.
 #ifdef FIX_CLASS
 // Registered at start-up by package_styles.cpp (not through style_fix.h).
 #else
@@ -91,7 +91,7 @@ class FixLiquidBridge : public Fix {
   double ruptures_ = 0.0, formations_ = 0.0;
   double suction_pressure_ = 0.0;  // M1 Laplace pressure [Pa]
 
-  // Per-grain scratch for the parallel pattern (physics.md section 5).
+  // Per-grain scratch for the parallel pattern (doc/physics.md section 5).
   static const int kMaxEvents = 4;  // ruptures per grain per step kept apart
   static const int kEventStride = 4 * kMaxEvents + 1;
   std::vector<double> events_;       // per grain: count, then (n_x,n_y,n_z,V/2)

@@ -1,7 +1,7 @@
 // The per-contact physics of cohesion liquid/bridge in LIGGGHTS terms: atom
 // types and radii in, force / rupture distance / Laplace pressure out. It
 // holds the material constants and the chosen laws, and delegates every
-// formula to src/capillary/ (physics.md sections 1 and 2). Shared by the
+// formula to src/capillary/ (doc/physics.md sections 1 and 2). Shared by the
 // cohesion model (forces) and fix liquid/bridge (rupture, redistribution).
 #pragma once
 
@@ -40,7 +40,7 @@ class LiquidBridgeContact {
     return {Ri, Rj, contact_angle(itype, jtype), gamma_};
   }
 
-  /// s_c of a bridge of volume V (physics.md section 1, "Rupture distance").
+  /// s_c of a bridge of volume V (doc/physics.md section 1, "Rupture distance").
   double rupture_distance(int itype, int jtype, double Ri, double Rj, double volume) const {
     return capillary::rupture_distance(rupture_law_, params(itype, jtype, Ri, Rj), volume);
   }

@@ -1,5 +1,5 @@
 // Common types for one pendular liquid bridge between two spheres.
-// Pure physics: no LIGGGHTS dependency. Conventions: physics.md section 1.
+// Pure physics: no LIGGGHTS dependency. Conventions: doc/physics.md section 1.
 #pragma once
 
 #include <cmath>
@@ -14,7 +14,7 @@ struct BridgeParams {
   double gamma;  ///< surface tension [N/m]
 };
 
-/// Derjaguin effective radius R = 2 R1 R2 / (R1 + R2) (physics.md section 1).
+/// Derjaguin effective radius R = 2 R1 R2 / (R1 + R2) (doc/physics.md section 1).
 inline double effective_radius(double R1, double R2) {
   return 2.0 * R1 * R2 / (R1 + R2);
 }

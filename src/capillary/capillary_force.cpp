@@ -1,4 +1,4 @@
-// Dispatch over the capillary force laws; physics.md sections 1 and 2.
+// Dispatch over the capillary force laws; doc/physics.md sections 1 and 2.
 #include "capillary/capillary_force.h"
 
 #include "capillary/laplace_table.h"
@@ -26,7 +26,7 @@ const char* force_law_name(ForceLaw law) {
 
 double capillary_force(ForceLaw law, const BridgeParams& p, double volume,
                        double separation, double rupture_distance) {
-  // A bridge lives while s < s_c (physics.md section 3, M2).
+  // A bridge lives while s < s_c (doc/physics.md section 3, M2).
   if (!(volume > 0.0) || separation >= rupture_distance) return 0.0;
   switch (law) {
     case ForceLaw::Willett:

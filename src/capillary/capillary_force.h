@@ -1,6 +1,6 @@
 // Choice of capillary force law and one dispatch call per contact, with the
 // rupture cut-off applied. Used by the LIGGGHTS cohesion model and by
-// liquid-bridge-calc. Formulas: physics.md sections 1 and 2.
+// liquid-bridge-calc. Formulas: doc/physics.md sections 1 and 2.
 #pragma once
 
 #include <optional>

@@ -1,4 +1,4 @@
-// Tabulated Young-Laplace bridge (physics.md section 2). Grid, interpolation
+// Tabulated Young-Laplace bridge (doc/physics.md section 2). Grid, interpolation
 // and error bound: doc/capillary_young_laplace.md section 4.
 //
 // Radius ratio: c = (R2 - R1) / (R2 + R1) in [0, 1) (c ~ ln(R2/R1) / 2),

@@ -1,4 +1,4 @@
-// Rupture distance laws; physics.md section 1, "Rupture distance".
+// Rupture distance laws; doc/physics.md section 1, "Rupture distance".
 #include "capillary/rupture.h"
 
 #include <cmath>

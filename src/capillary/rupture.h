@@ -1,5 +1,5 @@
 // Rupture distance of a pendular bridge: the gap s_c at and beyond which the
-// bridge no longer exists (physics.md section 1, "Rupture distance").
+// bridge no longer exists (doc/physics.md section 1, "Rupture distance").
 // Pure physics, no LIGGGHTS.
 #pragma once
 
@@ -17,11 +17,11 @@ enum class RuptureLaw {
 };
 
 /// Lian et al. 1993: s_c = (1 + theta/2) V^(1/3) [m], theta in rad
-/// (physics.md section 1). Independent of the radii. 0 for V <= 0.
+/// (doc/physics.md section 1). Independent of the radii. 0 for V <= 0.
 double lian_rupture_distance(double theta, double volume);
 
 /// Willett et al. 2000 eq. 15: s_c = (1 + theta/2) (V*^(1/3) + 0.1 V*^(2/3)) R,
-/// V* = V / R^3, R the effective radius (physics.md section 1). 0 for V <= 0.
+/// V* = V / R^3, R the effective radius (doc/physics.md section 1). 0 for V <= 0.
 double willett_rupture_distance(double theta, double volume, double R);
 
 /// Rupture distance [m] of a bridge of volume V between the grains of p by the

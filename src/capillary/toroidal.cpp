@@ -1,5 +1,5 @@
 // Toroidal approximation of a pendular bridge, Lian et al. 1993
-// (physics.md section 2, "Toroidal approximation").
+// (doc/physics.md section 2, "Toroidal approximation").
 #include "capillary/toroidal.h"
 
 #include <cmath>
@@ -8,20 +8,20 @@ namespace capillary {
 
 namespace {
 
-// r1 = (s/2 + R (1 - cos b)) / cos(b + theta)   (physics.md section 2)
+// r1 = (s/2 + R (1 - cos b)) / cos(b + theta)   (doc/physics.md section 2)
 double meridian_radius(double R, double theta, double s, double b) {
   const double half_versine = std::sin(0.5 * b);
   return (0.5 * s + 2.0 * R * half_versine * half_versine) / std::cos(b + theta);
 }
 
-// r2 = R sin b - r1 (1 - sin(b + theta))   (physics.md section 2)
+// r2 = R sin b - r1 (1 - sin(b + theta))   (doc/physics.md section 2)
 double neck_radius(double R, double theta, double r1, double b) {
   return R * std::sin(b) - r1 * (1.0 - std::sin(b + theta));
 }
 
 // V = 2 pi { [(r1+r2)^2 + r1^2] r1 cos a - (r1+r2) r1^2 [(pi/2 - a) + sin a cos a]
 //            - r1^3 cos^3 a / 3 } - (2 pi / 3) R^3 (1 - cos b)^2 (2 + cos b),
-// a = b + theta   (physics.md section 2)
+// a = b + theta   (doc/physics.md section 2)
 double toroidal_volume(double R, double theta, double r1, double r2, double b) {
   const double a = b + theta;
   const double ca = std::cos(a), sa = std::sin(a);
@@ -54,9 +54,9 @@ ToroidalBridge toroidal_bridge(const BridgeParams& p, double separation,
   t.exists = true;
   t.meridian_radius = r1;
   t.neck_radius = r2;
-  // P = gamma (1/r2 - 1/r1)   (physics.md section 2)
+  // P = gamma (1/r2 - 1/r1)   (doc/physics.md section 2)
   t.pressure = p.gamma * (1.0 / r2 - 1.0 / r1);
-  // F_neck = pi gamma r2 (1 + r2/r1)   (physics.md section 2)
+  // F_neck = pi gamma r2 (1 + r2/r1)   (doc/physics.md section 2)
   t.force_neck = M_PI * p.gamma * r2 * (1.0 + r2 / r1);
   // F_contact_line = 2 pi gamma R sin b sin(b+theta) - pi R^2 sin^2 b P
   const double sb = std::sin(b);

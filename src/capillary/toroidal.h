@@ -1,5 +1,5 @@
 // Toroidal (circle-meridian) approximation of a pendular bridge between two
-// equal spheres, Lian et al. 1993 (physics.md section 2, "Toroidal
+// equal spheres, Lian et al. 1993 (doc/physics.md section 2, "Toroidal
 // approximation"). A cross-check for the exact Young-Laplace solution
 // (young_laplace.h) and its initial guess. Pure physics: no LIGGGHTS.
 #pragma once
@@ -8,7 +8,7 @@
 
 namespace capillary {
 
-/// One toroidal bridge (SI units). All fields are physics.md's symbols.
+/// One toroidal bridge (SI units). All fields are doc/physics.md's symbols.
 struct ToroidalBridge {
   bool exists = false;             ///< false when no toroidal bridge fits
   double half_filling_angle = 0;   ///< b [rad]
@@ -21,9 +21,9 @@ struct ToroidalBridge {
 };
 
 /// The toroidal bridge with half-filling angle b at gap s between two spheres
-/// of radius R (physics.md section 2). For unequal spheres R is taken as the
+/// of radius R (doc/physics.md section 2). For unequal spheres R is taken as the
 /// Derjaguin effective_radius(p.R1, p.R2) -- an approximation beyond
-/// physics.md, used only as a cross-check and initial guess. exists = false
+/// doc/physics.md, used only as a cross-check and initial guess. exists = false
 /// if b + theta >= pi/2 (meridian no longer a concave circle) or r2 <= 0.
 ToroidalBridge toroidal_bridge(const BridgeParams& p, double separation,
                                double half_filling_angle);

@@ -1,4 +1,4 @@
-// Willett et al. 2000 capillary force fits; physics.md section 1.
+// Willett et al. 2000 capillary force fits; doc/physics.md section 1.
 #include "capillary/willett.h"
 
 #include <cmath>
@@ -16,12 +16,12 @@ inline double quadratic_in_L(const double* c, double L, double L2) {
   return (c[0] + c[1] * L) + L2 * c[2];
 }
 
-// s = 0: F* = exp(f1)  (physics.md section 1).
+// s = 0: F* = exp(f1)  (doc/physics.md section 1).
 inline double contact_star(const WillettFit& fit, double L) {
   return std::exp(cubic_in_L(fit.f1, L, L * L));
 }
 
-// ln F* = f1 - f2 exp(f3 ln S+ + f4 (ln S+)^2)  (physics.md section 1).
+// ln F* = f1 - f2 exp(f3 ln S+ + f4 (ln S+)^2)  (doc/physics.md section 1).
 inline double gap_star(const WillettFit& fit, double L, double lnS) {
   const double L2 = L * L;
   const double f1 = cubic_in_L(fit.f1, L, L2);
@@ -31,7 +31,7 @@ inline double gap_star(const WillettFit& fit, double L, double lnS) {
   return std::exp(f1 - f2 * std::exp(f3 * lnS + f4 * (lnS * lnS)));
 }
 
-// F = 2 pi R gamma F*, V* = V / R^3, S+ = (s/2) sqrt(R/V)  (physics.md
+// F = 2 pi R gamma F*, V* = V / R^3, S+ = (s/2) sqrt(R/V)  (doc/physics.md
 // section 1). inv_R = 1/R is passed in so that no division is on the path.
 inline double scaled_force(const WillettFit& fit, double R, double inv_R, double gamma,
                            double volume, double separation) {
@@ -75,7 +75,7 @@ double willett_simple_force(const BridgeParams& p, double volume,
   if (!(volume > 0.0)) return 0.0;
   const double R = effective_radius(p.R1, p.R2);
   // F = 2 pi R gamma cos(theta) / (1 + 1.05 s^ + 2.5 s^^2), s^ = s sqrt(R/V)
-  // (physics.md section 1, Willett's simple approximation); s <= 0: s^ = 0.
+  // (doc/physics.md section 1, Willett's simple approximation); s <= 0: s^ = 0.
   const double contact = 2.0 * M_PI * R * p.gamma * std::cos(p.theta);
   if (separation <= 0.0) return contact;
   const double sh = separation * std::sqrt(R / volume);

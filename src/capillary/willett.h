@@ -1,6 +1,6 @@
 // Capillary force of one pendular bridge from Willett et al. 2000 (Langmuir 16,
 // 9396): the full closed-form fit and Willett's simple approximation.
-// Formulas and conventions: physics.md section 1. Pure physics, no LIGGGHTS.
+// Formulas and conventions: doc/physics.md section 1. Pure physics, no LIGGGHTS.
 //
 // None of these functions checks rupture: they evaluate the fit at any gap.
 // The caller compares the gap with rupture_distance() (rupture.h) and drops
@@ -12,12 +12,12 @@
 namespace capillary {
 
 /// The Willett full fit for one contact angle: the coefficients f1..f4 of
-/// physics.md section 1 as polynomials in L = ln V*, with the theta-quadratics
+/// doc/physics.md section 1 as polynomials in L = ln V*, with the theta-quadratics
 /// a + b theta + c theta^2 already evaluated. Build it once per contact angle
 /// when the angle is fixed (e.g. per material pair) and call force() per
 /// contact; willett_force() builds one on the fly. Pure value type.
 struct WillettFit {
-  /// Coefficient table of physics.md section 1 ("Willett et al. 2000, full
+  /// Coefficient table of doc/physics.md section 1 ("Willett et al. 2000, full
   /// closed-form fit"), theta in rad; one entry per power of L. constexpr, so
   /// a fit for a constant angle costs nothing at run time.
   explicit constexpr WillettFit(double t)
@@ -37,7 +37,7 @@ struct WillettFit {
            quadratic(0.0018574, 0.004456, -0.006257, t)} {}
 
   /// Dimensionless force F* = F / (2 pi R gamma) from L = ln(V/R^3) and
-  /// ln S+ with S+ = (s/2) sqrt(R/V) (physics.md section 1, full fit).
+  /// ln S+ with S+ = (s/2) sqrt(R/V) (doc/physics.md section 1, full fit).
   double dimensionless_force(double log_volume_star, double log_half_gap_star) const;
 
   /// F* at contact (s <= 0): exp(f1(L)).
@@ -60,7 +60,7 @@ struct WillettFit {
   }
 };
 
-/// Willett 2000 full closed-form fit (physics.md section 1):
+/// Willett 2000 full closed-form fit (doc/physics.md section 1):
 ///   F = 2 pi R gamma F*,  ln F* = f1 - f2 exp(f3 ln S+ + f4 (ln S+)^2),
 ///   V* = V/R^3, S+ = (s/2) sqrt(R/V) (HALF the gap), R = effective_radius().
 /// At s <= 0 (touching or overlapping) F* = exp(f1). Returns the attractive
@@ -71,7 +71,7 @@ struct WillettFit {
 /// then no longer exp(f1)).
 double willett_force(const BridgeParams& p, double volume, double separation);
 
-/// Willett's simple approximation (physics.md section 1):
+/// Willett's simple approximation (doc/physics.md section 1):
 ///   F = 2 pi R gamma cos(theta) / (1 + 1.05 s^ + 2.5 s^^2),  s^ = s sqrt(R/V).
 /// At s <= 0 the s = 0 value 2 pi R gamma cos(theta). Attractive magnitude in
 /// N (>= 0); 0 for V <= 0. Does NOT check rupture.

@@ -1,9 +1,9 @@
 // Exact pendular bridge from the axisymmetric Young-Laplace equation
-// (physics.md section 2). Method: doc/capillary_young_laplace.md.
+// (doc/physics.md section 2). Method: doc/capillary_young_laplace.md.
 //
 // Lengths are scaled by the larger radius R2; the small sphere (radius
 // a = R1/R2) is centred at x = 0. The meridian profile is integrated in its
-// arclength l with tangent angle phi (physics.md section 2, written as a
+// arclength l with tangent angle phi (doc/physics.md section 2, written as a
 // first-order system):
 //   x' = cos phi,  rho' = sin phi,  phi' = cos(phi)/rho + u*,
 //   W' = pi rho^2 cos phi            (W = pi * integral rho^2 dx)
@@ -46,7 +46,7 @@ double versine(double d) {
 }
 
 // Spherical cap of unit radius beyond a contact line at filling angle d:
-// (pi/3)(1 - cos d)^2 (2 + cos d)   (physics.md section 2). d/dd = pi sin^3 d.
+// (pi/3)(1 - cos d)^2 (2 + cos d)   (doc/physics.md section 2). d/dd = pi sin^3 d.
 double cap_volume(double d) {
   const double v = versine(d);
   return (kPi / 3.0) * v * v * (3.0 - v);
@@ -114,7 +114,7 @@ void dp5_step(const double* y, const double* k1, double h, double u,
     err[i] = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i]);
 }
 
-// End condition on the large sphere (physics.md section 2): the contact
+// End condition on the large sphere (doc/physics.md section 2): the contact
 // angle with the unit sphere through (x, rho) is theta when g = 0.
 inline double end_condition(const double* y, double theta) {
   return y[2] - 0.5 * kPi + std::asin(std::min(y[1], 1.0)) + theta;
@@ -143,7 +143,7 @@ struct ProfileEnd {
 };
 
 // Neck inside a step where phi crosses 0 upwards: u* rho^2/2 + rho - F* = 0
-// (first integral at phi = 0, physics.md section 2).
+// (first integral at phi = 0, doc/physics.md section 2).
 double interior_neck(double u, double F) {
   return 2.0 * F / (1.0 + std::sqrt(std::max(0.0, 1.0 + 2.0 * u * F)));
 }
@@ -161,7 +161,7 @@ void finish_profile(double a, double theta, double u, double d1, double L, doubl
   b.filling_angle_1 = d1;
   b.filling_angle_2 = std::asin(rho);
   b.gap = candidate_gap(y, a * versine(d1));
-  // V* = pi int rho^2 dx - a^3 cap(d1) - cap(d2)   (physics.md section 2)
+  // V* = pi int rho^2 dx - a^3 cap(d1) - cap(d2)   (doc/physics.md section 2)
   b.volume = y[3] - a * a * a * cap_volume(d1) - cap_volume(b.filling_angle_2);
   // F* = rho0 cos(phi0) + u* rho0^2 / 2, cos(phi0) = sin(d1 + theta)
   b.force = rho0 * std::sin(d1 + theta) + 0.5 * u * rho0 * rho0;

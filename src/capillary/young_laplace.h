@@ -1,5 +1,5 @@
 // Exact pendular bridge between two spheres from the axisymmetric
-// Young-Laplace equation (physics.md section 2), and its lookup table.
+// Young-Laplace equation (doc/physics.md section 2), and its lookup table.
 // Pure physics: no LIGGGHTS dependency. Method and conventions:
 // doc/capillary_young_laplace.md.
 #pragma once
@@ -39,7 +39,7 @@ double young_laplace_volume(const BridgeParams& p, double pressure,
 // ---------------------------------------------------------------------------
 // Dimensionless layer (used by LaplaceTable). Lengths are scaled by the LARGER
 // radius R2, a = R1/R2 in (0, 1] is the small sphere's radius, the suction is
-// u* = -P R2 / gamma and the force F* = F / (2 pi gamma R2) (physics.md
+// u* = -P R2 / gamma and the force F* = F / (2 pi gamma R2) (doc/physics.md
 // section 2). Filling angle 1 is on the small sphere.
 
 /// One dimensionless bridge on the meridian-profile solution manifold.

@@ -1,4 +1,4 @@
-// End-to-end tests of liquid-bridge-calc: physics.md section 1's reference
+// End-to-end tests of liquid-bridge-calc: doc/physics.md section 1's reference
 // values through the program, and its error handling (messages naming the
 // line, exit codes). The binary's path comes from CMake (LIQUID_BRIDGE_CALC).
 #include <gtest/gtest.h>
@@ -96,7 +96,7 @@ const char* kOutputHeader =
 
 // ---------------------------------------------------------------- values
 
-// physics.md section 1: R = 0.85 mm, gamma = 0.05, theta = 0, V = 1e-10.
+// doc/physics.md section 1: R = 0.85 mm, gamma = 0.05, theta = 0, V = 1e-10.
 TEST(Calculator, DimensionalReferenceRow) {
   const std::string input = std::string(kHeader) +
                             "0.85e-3 0.85e-3 1e-10 8.5e-6 0 0.05\n"
@@ -204,7 +204,7 @@ TEST(Calculator, RuptureWillettOption) {
 }
 
 TEST(Calculator, LaplaceColumnsNearWillettAtContact) {
-  // physics.md section 2: at small V the Young-Laplace contact force
+  // doc/physics.md section 2: at small V the Young-Laplace contact force
   // approaches the Willett fit; allow the fit's few-per-cent accuracy.
   const std::string input = std::string(kHeader) + "1e-3 1e-3 1e-11 0 0 0.05\n";
   const CalcRun r = run_calc(input);

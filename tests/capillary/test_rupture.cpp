@@ -1,4 +1,4 @@
-// Rupture distance laws against hand values (physics.md section 1).
+// Rupture distance laws against hand values (doc/physics.md section 1).
 #include <gtest/gtest.h>
 
 #include <cmath>

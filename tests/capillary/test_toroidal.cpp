@@ -1,5 +1,5 @@
-// Toroidal approximation (physics.md section 2): the reference rows of
-// physics.md's table, the inverse from volume, and its limits.
+// Toroidal approximation (doc/physics.md section 2): the reference rows of
+// doc/physics.md's table, the inverse from volume, and its limits.
 #include "capillary/toroidal.h"
 
 #include <gtest/gtest.h>
@@ -16,7 +16,7 @@ struct ReferenceRow {
   double tV, tr1, tr2, tu, tFn, tFc;
 };
 
-// physics.md section 2, "Reference values (R = gamma = 1; F* = F / 2 pi;
+// doc/physics.md section 2, "Reference values (R = gamma = 1; F* = F / 2 pi;
 // suction u = -P)".
 const ReferenceRow kRows[] = {
     {0.3, 0.0, 0.0, 0.0083347, 0.046752, 0.26258, 17.581, 0.86871, 0.85504,

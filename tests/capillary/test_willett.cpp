@@ -1,4 +1,4 @@
-// Willett 2000 force fits and the force-law dispatch against physics.md
+// Willett 2000 force fits and the force-law dispatch against doc/physics.md
 // section 1's reference values.
 #include <gtest/gtest.h>
 
@@ -23,7 +23,7 @@ double simple_star(double vstar, double s_over_R, double theta = 0.0) {
 
 const double kGaps[4] = {0.0, 0.01, 0.05, 0.1};  // s / R of the table
 
-// physics.md section 1 table, printed to 4 decimals: within half a unit.
+// doc/physics.md section 1 table, printed to 4 decimals: within half a unit.
 TEST(WillettFullFit, ReferenceTableVstar001) {
   const double expected[4] = {0.8715, 0.8073, 0.4710, 0.2532};
   for (int i = 0; i < 4; ++i)
@@ -204,7 +204,7 @@ TEST(ForceLaw, LaplaceDispatchGivesAttraction) {
   const double f = capillary_force(ForceLaw::Laplace, p, V, 0.0, 1.0);
   EXPECT_TRUE(std::isfinite(f));
   EXPECT_GT(f, 0.0);
-  // physics.md section 2: at small V the Young-Laplace contact force
+  // doc/physics.md section 2: at small V the Young-Laplace contact force
   // approaches the Willett fit (0.8715 at V* = 0.01); Willett's fit is a few
   // per cent accurate.
   EXPECT_NEAR(f, willett_force(p, V, 0.0), 0.05 * willett_force(p, V, 0.0));

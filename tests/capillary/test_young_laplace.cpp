@@ -1,4 +1,4 @@
-// Direct Young-Laplace solution (physics.md section 2): reference values,
+// Direct Young-Laplace solution (doc/physics.md section 2): reference values,
 // accuracy checks (first integral), cross-checks against Willett's fit and
 // the toroidal approximation, symmetry, rupture and the volume inverse.
 #include "capillary/young_laplace.h"
@@ -16,21 +16,21 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// F* = F / (2 pi gamma R), R = effective radius (physics.md section 1).
+// F* = F / (2 pi gamma R), R = effective radius (doc/physics.md section 1).
 double force_star(const BridgeParams& p, double F) {
   return F / (2.0 * M_PI * p.gamma * effective_radius(p.R1, p.R2));
 }
 
 // The first integral evaluated at one contact line of radius R and filling
 // angle d: 2 pi gamma R sin d sin(d + theta) - pi R^2 sin^2 d P
-// (physics.md section 2).
+// (doc/physics.md section 2).
 double contact_line_force(const BridgeParams& p, double R, double d, double P) {
   const double s = std::sin(d);
   return 2.0 * M_PI * p.gamma * R * s * std::sin(d + p.theta) - M_PI * R * R * s * s * P;
 }
 
 TEST(YoungLaplaceTest, EqualSpheresContactForceNearWillett) {
-  // Equal spheres, theta = 0, V/R^3 = 0.01, s = 0: physics.md expects F* near
+  // Equal spheres, theta = 0, V/R^3 = 0.01, s = 0: doc/physics.md expects F* near
   // 0.87 (Willett full fit 0.8715, toroidal 0.869 at V = 0.0083). The exact
   // solution gives 0.8844 (checked independently by an x-parametrised
   // integration from the neck).
