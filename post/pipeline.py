@@ -218,6 +218,10 @@ def build_parser():
     p.add_argument("--no-initial-snapshot", dest="initial_snapshot", action="store_false",
                    help="split all snapshots into N windows of equal count (the first window is then "
                         "a mean over sheared states, not the state at t = 0)")
+    p.add_argument("--initial-snapshot", dest="initial_snapshot", action="store_true", default=True,
+                   help="the first window is the t = 0 snapshot alone (the default; kept for old scripts)")
+    p.add_argument("--fit-all-windows", dest="fit_windows", action="store_const", const="all", default="all",
+                   help="same as --fit-windows all (the default; kept for old scripts)")
     p.add_argument("--dt", type=float, help="timestep size [s] (default: run.json, else the log)")
     p.add_argument("--z-min-mm", type=float, default=0.625, help="continuum domain z > this [mm]")
     p.add_argument("--z-max-mm", type=float, help="continuum domain z < this [mm] (default: all bins with data)")
@@ -227,7 +231,7 @@ def build_parser():
                    help="average the depletion over heights above this [mm]")
     p.add_argument("--edge-factor", type=float, default=2.0, help="band edges at x_c +- factor * W")
     p.add_argument("--C-range-mm2", default="1e-4:10", help="search range of C [mm^2]")
-    p.add_argument("--fit-windows", choices=("all", "last"), default="all",
+    p.add_argument("--fit-windows", choices=("all", "last"), default="all", dest="fit_windows",
                    help="fit C to every window after the first at once, or to the last only")
     p.add_argument("--compare-c-mm2", type=float, default=0.0675,
                    help="also solve at this C and draw fig4_C<C>.png (paper: 0.0675; negative: skip)")
@@ -252,7 +256,8 @@ def _solver_common(args, bins_csv, dt, quantity):
     return ["--input", bins_csv, "--q-column", quantity, "--time-per-step", repr(dt),
             "--targets", "all" if args.fit_windows == "all" else "one",
             "--z-min-mm", args.z_min_mm, "--steps", args.steps,
-            "--residual-z-mm", "%g:" % args.fit_z_min_mm] + (
+            "--residual-z-mm", "%g:" % args.fit_z_min_mm,
+            "--rest-snapshot", "yes" if getattr(args, "rest_snapshot", True) else "no"] + (
         ["--z-max-mm", args.z_max_mm] if args.z_max_mm is not None else [])
 
 
@@ -319,6 +324,9 @@ def run_pipeline(args):
     if not rs:
         notes.append("no run.json in the run folder: cell defaults and options only")
     solver = continuum.find_solver(args.solver)
+    # the first snapshot is the state at rest unless the deck pre-sheared (run.json)
+    args.rest_snapshot = bool(rs.get("first_snapshot_at_rest", True))
+    summary["first_snapshot_at_rest"] = args.rest_snapshot
 
     dt = args.dt or rs.get("dt") or (timestep_from_log(log) if log else None)
     summary["dt"] = dt

@@ -20,7 +20,7 @@ add_test(NAME deck_split_bottom_linear
           --outdir ${CMAKE_CURRENT_BINARY_DIR}/split_bottom_linear
           --var ly_mm 9 --var height_mm 8 --var pour_time 0.2 --var press_time 0.6
           --var speed 0.1 --var disp 0.0015 --var ndumps 4 --var nvtk 2 --var nthermo 20
-          --var nrestart 2)
+          --var nrestart 2 --var preshear_disp 0.0005)
 
 # The same on model M1 (suction), from the packing the test above wrote.
 add_test(NAME deck_split_bottom_linear_suction
@@ -31,7 +31,7 @@ add_test(NAME deck_split_bottom_linear_suction
           --outdir ${CMAKE_CURRENT_BINARY_DIR}/split_bottom_linear_suction
           --var model suction --var every 100 --var from packing
           --var packing ${CMAKE_CURRENT_BINARY_DIR}/split_bottom_linear/packed.restart
-          --var ly_mm 9 --var height_mm 8 --var press_time 0.1
+          --var ly_mm 9 --var height_mm 8 --var press_time 0.1 --var preshear_disp 0
           --var speed 0.1 --var disp 0.0015 --var ndumps 4 --var nvtk 2 --var nthermo 20)
 
 # Continue the first test's shear from its restart file shear.restart.1 (the
@@ -47,7 +47,7 @@ add_test(NAME deck_split_bottom_linear_continue
           --var restart_file ${CMAKE_CURRENT_BINARY_DIR}/split_bottom_linear/shear.restart.1
           --var ly_mm 9 --var height_mm 8
           --var speed 0.1 --var disp 0.0015 --var ndumps 4 --var nvtk 2 --var nthermo 20
-          --var nrestart 2 --min-thermo 2)
+          --var nrestart 2 --var preshear_disp 0.0005 --min-thermo 2)
 
 # The demo's post-processing (post/pipeline.py with tools/demo.sh's options)
 # on the first test's real run folder: band, fitted C, conservation, figures.
@@ -56,11 +56,23 @@ add_test(NAME deck_pipeline_linear
           --run ${CMAKE_CURRENT_BINARY_DIR}/split_bottom_linear --geometry linear
           --solver $<TARGET_FILE:liquid-continuum>)
 
+# The wet pre-shear (-var preshear_mode wet, the default) removes the bridge-count
+# transient: from the first test's packing, the growth of the bridge count over the
+# measured shear after 3 mm of wet pre-shear against that without (about 3 % vs 30 %).
+add_test(NAME deck_preshear_linear
+  COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_preshear.py
+          --exe $<TARGET_FILE:liggghts-liquid> --mpiexec ${MPIEXEC_EXECUTABLE} --np 2
+          --python ${SYSTEM_PYTHON3}
+          --packing ${CMAKE_CURRENT_BINARY_DIR}/split_bottom_linear/packed.restart
+          --outdir ${CMAKE_CURRENT_BINARY_DIR}/preshear_linear --preshear-disp 0.003
+          --var ly_mm 9 --var height_mm 8 --var press_time 0.1
+          --var speed 0.1 --var disp 0.0015 --var ndumps 4 --var nvtk 2 --var nthermo 20)
+
 # (a fixture: `ctest -R suction` runs the first test too)
 set_tests_properties(deck_split_bottom_linear PROPERTIES
   FIXTURES_SETUP deck_linear_packing)
 set_tests_properties(deck_split_bottom_linear_suction deck_split_bottom_linear_continue
-  deck_pipeline_linear PROPERTIES FIXTURES_REQUIRED deck_linear_packing)
+  deck_pipeline_linear deck_preshear_linear PROPERTIES FIXTURES_REQUIRED deck_linear_packing)
 
 # Circular cell: the full ring scaled by 0.15 (radii 15, 22.5, 27 mm), 5 mm
 # filling (about 1800 grains); a fast rotation (1 s per turn) for 420 steps,
@@ -72,10 +84,12 @@ add_test(NAME deck_split_bottom_circular
           --deck ${DECK_DIR}/split_bottom_circular.in
           --outdir ${CMAKE_CURRENT_BINARY_DIR}/split_bottom_circular
           --var scale 0.15 --var height_mm 5 --var pour_time 0.25 --var relax_time 0.02
-          --var period 1 --var turns 0.01 --var ndumps 4 --var nvtk 2 --var nthermo 20)
+          --var period 1 --var turns 0.01 --var ndumps 4 --var nvtk 2 --var nthermo 20
+          --var preshear_disp 0.0005)
 
 set_tests_properties(deck_split_bottom_linear deck_split_bottom_linear_suction
-                     deck_split_bottom_linear_continue deck_split_bottom_circular deck_pipeline_linear PROPERTIES
+                     deck_split_bottom_linear_continue deck_split_bottom_circular deck_pipeline_linear
+                     deck_preshear_linear PROPERTIES
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 600
   LABELS "decks")

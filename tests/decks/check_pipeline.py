@@ -3,6 +3,8 @@
 the deck test wrote, as tools/demo.sh calls it, must finish and report a shear band,
 a fitted C and the liquid conservation of the run.
 
+The pipeline takes the run's settings from the run.json the deck wrote (no options).
+
 Usage: check_pipeline.py --run DIR --geometry linear [--solver liquid-continuum]
 """
 
@@ -23,9 +25,9 @@ def main(argv=None):
     p.add_argument("--solver", help="liquid-continuum binary")
     args = p.parse_args(argv)
     out = os.path.join(args.run, "post_check")
-    cmd = [sys.executable, os.path.join(REPO, "post", "pipeline.py"), args.run, "--geometry", args.geometry,
-           "--log", os.path.join(args.run, "liquid.log"), "--n-windows", "2", "--initial-snapshot",
-           "--fit-all-windows", "--out", out] + (["--solver", args.solver] if args.solver else [])
+    # the run's settings come from its run.json: no geometry, timestep or log options
+    cmd = [sys.executable, os.path.join(REPO, "post", "pipeline.py"), args.run, "--n-windows", "3",
+           "--no-c-of-z", "--out", out] + (["--solver", args.solver] if args.solver else [])
     r = subprocess.run(cmd, capture_output=True, text=True)
     sys.stdout.write(r.stdout)
     sys.stderr.write(r.stderr)
@@ -44,8 +46,18 @@ def main(argv=None):
         cons = s["conservation"]
         check(cons is not None and cons["max_abs_relative_change"] < 1e-12,
               "liquid conservation from liquid.log: %r" % (cons,))
+        check(s["geometry"] == args.geometry, "geometry %r from run.json" % s["geometry"])
+        rs = json.load(open(os.path.join(args.run, "run.json")))
+        check(abs(s["slit"] - rs["slit"]) < 1e-12 and abs(s["dt"] - rs["dt"]) < 1e-15,
+              "slit or dt not the run's own")
+        byq = s.get("continuum_by_quantity", {})
+        for q in ("bridge_liquid_content", "bridge_volume_mean"):
+            check(q in byq and math.isfinite(byq[q]["C_mm2"]) and byq[q]["C_mm2"] > 0, "no C fitted to " + q)
+        check(s["first_snapshot_at_rest"] == rs["first_snapshot_at_rest"], "rest snapshot flag")
+        check(cons.get("bridges_first", 0) > 0, "no bridge count from the liquid file")
         check(s["band"].get("heights_fitted", 0) > 0, "no height of the shear band fitted")
-        for name in ("bins.csv", "band.csv", "continuum.csv", "fig4.png", "fig2b.png"):
+        for name in ("bins.csv", "band.csv", "continuum.csv", "cost.png", "cost_bridge_volume_mean.csv",
+                     "trend.csv", "trend.png", "fig4.png", "fig2b.png"):
             check(os.path.getsize(os.path.join(out, name)) > 100, "missing output " + name)
     for f in failures:
         print("FAIL: " + f)

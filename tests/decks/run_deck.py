@@ -20,7 +20,10 @@ Checks, on the deck's log and outputs:
   has the column c_liquid, and the liquid of the first atoms dump adds up
   to the total liquid f_liquid[1];
 * the VTK dumps, the packing restart (not for -var from continue) and the
-  final restart exist.
+  final restart exist;
+* run.json parses and holds the run's own settings: geometry, slit, dt, shear
+  per step (dt x speed, or dt / period), fix ID and dump names, the first shear
+  step (that of the first dump).
 
 Exit status 0 on success, 1 with a message on failure.
 """
@@ -200,6 +203,32 @@ def main(argv=None):
         volumes = bsnaps[-1].columns["c_br[6]"]
         check(all(v > 0 and math.isfinite(v) for v in volumes), "bridge volumes must be > 0")
 
+        # run.json: the deck's settings for the post-processing
+        import json
+        rj = os.path.join(outdir, "run.json")
+        check(os.path.exists(rj), "no run.json")
+        try:
+            rs = json.load(open(rj))
+        except ValueError as e:
+            raise CheckError("run.json is not valid JSON: %s" % e)
+        for key in ("geometry", "slit", "dt", "shear_per_step", "fix_id", "atoms_dump", "bridges_dump",
+                    "first_shear_step", "first_snapshot_at_rest", "preshear"):
+            check(key in rs, "run.json lacks " + key)
+        check(rs["first_shear_step"] == steps[0],
+              f"run.json first_shear_step {rs['first_shear_step']} != first thermo step {steps[0]}")
+        check(rs["fix_id"] == "liquid", "run.json fix_id")
+        dt_log = [float(l.split()[1]) for l in log_text.splitlines() if l.startswith("timestep ")]
+        if rs["geometry"] == "linear":
+            check(abs(rs["slit"] - 0.5 * rs["lx"]) < 1e-12, "run.json slit is not lx / 2")
+            check(abs(rs["shear_per_step"] - rs["dt"] * rs["speed"]) < 1e-12 * rs["dt"] * rs["speed"] + 1e-300,
+                  "run.json shear_per_step != dt x speed")
+        else:
+            check(abs(rs["shear_per_step"] - rs["dt"] / rs["period"]) < 1e-9 * rs["dt"] / rs["period"],
+                  "run.json shear_per_step != dt / period")
+        check(rs["first_snapshot_at_rest"] == (rs["preshear"] == 0), "run.json first_snapshot_at_rest")
+        if dt_log:
+            check(abs(dt_log[-1] - rs["dt"]) < 1e-9 * rs["dt"], "run.json dt != the deck's timestep")
+
         vtk = glob.glob(os.path.join(outdir, "vtk", "atoms_*.vtk"))
         check(vtk, "no vtk/atoms_*.vtk")
         if variables.get("from") != "continue":
@@ -215,7 +244,7 @@ def main(argv=None):
     print(f"ok: {natoms} grains, shear steps {steps[0]}..{steps[1]} ({len(screen_rows)} thermo lines), "
           f"bridges {f4_start} -> {int(f4[-1])}, ruptures {int(rows[-1][col['f_liquid[5]']])}, "
           f"formations {int(rows[-1][col['f_liquid[6]']])}, max |f_liquid[7]| {worst7:.2e}, "
-          f"{len(atoms)} atoms / {len(bridges)} bridges / {len(vtk)} vtk dumps")
+          f"{len(atoms)} atoms / {len(bridges)} bridges / {len(vtk)} vtk dumps, run.json ok")
     return 0
 
 
