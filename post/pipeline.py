@@ -40,8 +40,7 @@ import dumpio
 import shear_band
 from postutil import (PostError, add_progress_options, progress_iter, rows_of_window, run_main,
                       write_csv)
-from runinfo import (liquid_conservation, read_run_settings, read_thermo_blocks,  # noqa: F401
-                     timestep_from_log, untruncated_names)
+from runinfo import liquid_conservation, read_run_settings, timestep_from_log
 
 #: bins.csv columns the continuum equation can be fitted to (see --fit-quantity).
 FIT_QUANTITIES = ("bridge_liquid_content", "bridge_volume_mean", "liquid_content")

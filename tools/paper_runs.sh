@@ -1,24 +1,35 @@
 #!/usr/bin/env bash
 # The runs behind the README's results (doc/split_bottom_cells.md, "The
 # README's runs"): installs what is missing, builds, runs and post-processes.
+# Every deck writes run.json into its run folder; post/pipeline.py takes the
+# run's geometry, slit, timestep, shear per step and file names from there.
 #
 #   tools/paper_runs.sh linear   OUT [DISP]   linear cell, M2, DISP m of shear (8) at the
 #                                             fast setting P = 900 Pa, V = 0.09 m/s (~1.2 h
-#                                             on 2 cores); then post/pipeline.py and the trend
+#                                             on 2 cores); then post/pipeline.py
+#   tools/paper_runs.sh linear-seeds OUT [N] [DISP]
+#                                             N (3) independent linear runs (packing seeds
+#                                             1..N), one after the other, each post-processed;
+#                                             then C of each definition with its scatter
+#                                             (post/runs_table.py)
+#   tools/paper_runs.sh stiffness OUT [DISP]  the linear cell at Young's moduli $YOUNGS
+#                                             (3e6 1e7 3e7: P/E over a factor of 10), DISP m (2);
+#                                             then C against P/E
 #   tools/paper_runs.sh circular OUT [TURNS]  reduced circular ring (R = 10/20/32 mm,
 #                                             5 mm filling, ~3 200 grains), M2 and M1 side
 #                                             by side on one rank each, TURNS turns (3) at
-#                                             10 s per turn; then fig3, the trend, pipeline
+#                                             10 s per turn; then the pipeline on both, fig3
 #   tools/paper_runs.sh post-linear OUT       post-processing only (also of an unfinished run:
 #   tools/paper_runs.sh post-circular OUT     every dump written so far is used)
 #
-# Environment: NP_LINEAR (2) ranks for the linear run; RUN_TIME_LIMIT (e.g. 55m,
-# empty: none) stops the circular runs after that time (timeout), keeping
-# their dumps for the post-processing.
+# Environment: NP_LINEAR (2) ranks for the linear runs; RUN_TIME_LIMIT (e.g. 55m,
+# empty: none) stops the circular runs after that time (timeout), keeping their
+# dumps; YOUNGS (stiffness sweep); a run folder that already has a final restart
+# is not run again (delete it to rerun).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
-usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [ $# -ge 2 ] || usage
 WHAT="$1"; OUT="$2"
 mkdir -p "$OUT"
@@ -26,53 +37,62 @@ OUT="$(cd "$OUT" && pwd)"
 
 # Linear cell at the fast setting: the same inertial number as the paper-like
 # default at 6x the speed (P/E 9x, overlaps 0.8 % of d on average); see the doc
-# for the comparison of rupture rate, band width and overlaps.
+# for the comparison of rupture rate, band width and overlaps. The deck's wet
+# pre-shear (2 cm) runs first by default.
 LINEAR_VARS=(-var pressure 900 -var speed 0.09 -var nthermo 400 -var nrestart 40)
 # Reduced circular ring: widths and filling in proportion to a 5 mm band.
 CIRC_VARS=(-var r_in_mm 10 -var r_slit_mm 20 -var r_out_mm 32 -var height_mm 5
            -var period 10 -var ndumps 60 -var nvtk 6 -var nthermo 300)
-CIRC_PERIOD=10
-LIN_SPEED=0.09
+# Pipeline options of the linear cell (the rest from run.json).
+LINEAR_POST=(--z-range-mm 0:19 --bin-height-mm 2 --n-windows 5)
 
 with_limit() {
   if [ -n "${RUN_TIME_LIMIT:-}" ]; then timeout --signal=TERM "$RUN_TIME_LIMIT" "$@" || true
   else "$@"; fi
 }
 
-timestep_of() { awk '/^timestep/ {dt=$2} END {print dt}' "$1"; }
+# Older run folders have no run.json: give the pipeline what it would find there.
+legacy_opts() {  # run_dir geometry
+  [ -f "$1/run.json" ] && return 0
+  local dt; dt=$(awk '/^timestep/ {dt=$2} END {print dt}' "$1/log.liggghts")
+  if [ "$2" = linear ]; then
+    echo --geometry linear --shear-per-step "$(awk -v dt="$dt" 'BEGIN {print dt*0.09}')" --liquid-file "$1/liquid.log"
+  else
+    echo --geometry circular --slit-mm 20 --sector-angle 6.283185307 --a-range-mm 10:32 \
+      --shear-per-step "$(awk -v dt="$dt" 'BEGIN {print dt/10}')" --liquid-file "$1/liquid.log"
+  fi
+}
 
-post_linear() {
-  local run="$OUT/linear_m2" dt
-  dt=$(timestep_of "$run/log.liggghts")
-  "$PY" "$REPO_ROOT/post/pipeline.py" "$run" --geometry linear --dt "$dt" \
-    --log "$run/liquid.log" --z-range-mm 0:19 --bin-height-mm 2 --initial-snapshot \
-    --fit-all-windows --n-windows 5 \
-    --solver "$BUILD_DIR/liquid-continuum" \
-    | tee "$run/summary.txt"
-  "$PY" "$REPO_ROOT/post/figures.py" trend --geometry linear --run "M2=$run/bridges.*.dump" \
-    --band-mm 20:30 --outside-mm 0:10,40:50 --z-min-mm 3.4 \
-    --shear-per-step "$(awk -v dt="$dt" -v v="$LIN_SPEED" 'BEGIN {print dt*v}')" \
-    --shear-label "shear displacement [m]" --out "$run/post/trend.png" --csv "$run/post/trend.csv"
+run_linear() {  # run_dir disp [extra -var ...]
+  local dir="$1" disp="$2"; shift 2
+  if [ -f "$dir/split_bottom_linear.restart" ]; then log "$dir: done already"; return 0; fi
+  log "linear cell, M2, $disp m of shear in $dir"
+  mpirun -np "${NP_LINEAR:-2}" "$BUILD_DIR/liggghts-liquid" -in input_scripts/split_bottom_linear.in \
+    -log none -var outdir "$dir" -var disp "$disp" -var python "$PY" "${LINEAR_VARS[@]}" "$@" \
+    > "$dir.screen"
+}
+
+post_linear_dir() {  # run_dir
+  # shellcheck disable=SC2046
+  "$PY" "$REPO_ROOT/post/pipeline.py" "$1" "${LINEAR_POST[@]}" $(legacy_opts "$1" linear) \
+    --solver "$BUILD_DIR/liquid-continuum" | tee "$1/summary.txt"
 }
 
 post_circular() {
-  local m2="$OUT/circular_m2" m1="$OUT/circular_m1" dt
-  dt=$(timestep_of "$m2/log.liggghts")
-  "$PY" "$REPO_ROOT/post/figures.py" fig3 --m2 "$m2/bridges.*.dump" --m1 "$m1/bridges.*.dump" \
-    --r-inner-mm 10 --r-slit-mm 20 --r-outer-mm 32 --bin-mm 1 --z-min-mm 1 --sector-angle 6.283185307 \
-    --last 5 --out "$OUT/fig3.png" --csv "$OUT/fig3.csv"
-  "$PY" "$REPO_ROOT/post/figures.py" trend --geometry circular \
-    --run "M2=$m2/bridges.*.dump" --run "M1=$m1/bridges.*.dump" \
-    --band-mm 17:20 --outside-mm 11.5:13,24:29 --z-min-mm 1 \
-    --shear-per-step "$(awk -v dt="$dt" -v T="$CIRC_PERIOD" 'BEGIN {print dt/T}')" --shear-label turns \
-    --out "$OUT/trend.png" --csv "$OUT/trend.csv"
-  "$PY" "$REPO_ROOT/post/pipeline.py" "$m2" --geometry circular --sector-angle 6.283185307 \
-    --dt "$dt" --log "$m2/liquid.log" --a-range-mm 10:32 --z-range-mm 0:6 --bin-width-mm 1 --initial-snapshot \
-    --solver "$BUILD_DIR/liquid-continuum" | tee "$m2/summary.txt"
+  local m2="$OUT/circular_m2" m1="$OUT/circular_m1" d
+  for d in "$m2" "$m1"; do
+    # shellcheck disable=SC2046
+    "$PY" "$REPO_ROOT/post/pipeline.py" "$d" --z-range-mm 0:6 --bin-width-mm 1 --trend-z-min-mm 1 \
+      $(legacy_opts "$d" circular) --solver "$BUILD_DIR/liquid-continuum" | tee "$d/summary.txt"
+  done
+  "$PY" "$REPO_ROOT/post/figures.py" fig3 --m2 "$m2/post/profile.csv" --m1 "$m1/post/profile.csv" \
+    --r-inner-mm 10 --r-slit-mm 20 --r-outer-mm 32 --out "$OUT/fig3.png" --csv "$OUT/fig3.csv"
+  "$PY" "$REPO_ROOT/post/figures.py" trend --run "M2=$m2/post/trend.csv" --run "M1=$m1/post/trend.csv" \
+    --shear-label "shear [turns]" --out "$OUT/trend.png"
 }
 
 case "$WHAT" in
-  linear|circular) prepare_build ;;
+  linear|linear-seeds|stiffness|circular) prepare_build ;;
   post-linear|post-circular) ;;
   *) usage ;;
 esac
@@ -82,11 +102,28 @@ cd "$REPO_ROOT"
 
 case "$WHAT" in
   linear)
-    log "linear cell, M2, ${3:-8} m of shear in $OUT/linear_m2"
-    mpirun -np "${NP_LINEAR:-2}" "$BUILD_DIR/liggghts-liquid" -in input_scripts/split_bottom_linear.in \
-      -log none -var outdir "$OUT/linear_m2" -var disp "${3:-8}" -var python "$PY" "${LINEAR_VARS[@]}" \
-      > "$OUT/linear_m2.screen"
-    post_linear ;;
+    mkdir -p "$OUT/linear_m2"
+    run_linear "$OUT/linear_m2" "${3:-8}"
+    post_linear_dir "$OUT/linear_m2" ;;
+  linear-seeds)
+    dirs=()
+    for k in $(seq 1 "${3:-3}"); do
+      d="$OUT/seed$k"; mkdir -p "$d"
+      run_linear "$d" "${4:-8}" -var seed "$((15485863 + 7919 * k))"
+      post_linear_dir "$d"
+      dirs+=("$d")
+    done
+    "$PY" "$REPO_ROOT/post/runs_table.py" "${dirs[@]}" --csv "$OUT/runs.csv" | tee "$OUT/runs.txt" ;;
+  stiffness)
+    dirs=()
+    for E in ${YOUNGS:-3e6 1e7 3e7}; do
+      d="$OUT/E$E"; mkdir -p "$d"
+      run_linear "$d" "${3:-2}" -var youngs "$E"
+      post_linear_dir "$d"
+      dirs+=("$d")
+    done
+    "$PY" "$REPO_ROOT/post/runs_table.py" "${dirs[@]}" --by youngs --csv "$OUT/stiffness.csv" \
+      | tee "$OUT/stiffness.txt" ;;
   circular)
     log "reduced circular ring, M2 and M1, ${3:-3} turns, in $OUT/circular_m{2,1}"
     for model in migration suction; do
@@ -97,7 +134,7 @@ case "$WHAT" in
     done
     wait
     post_circular ;;
-  post-linear) post_linear ;;
+  post-linear) post_linear_dir "$OUT/linear_m2" ;;
   post-circular) post_circular ;;
 esac
 log "done: $OUT"

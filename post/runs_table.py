@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""C of several runs side by side, with the mean and its scatter.
+
+Reads the summary.json the pipeline wrote for each run (RUN/post/summary.json or the
+file itself) and prints, per run, C fitted to the bridge liquid per volume and to Q_b
+[mm^2], the relative rms residuals, the depletion and the bridge count at the start and
+the end; then for each definition the mean, the standard deviation and the standard
+error of the mean over the runs. --csv writes the table.
+
+Example: runs_table.py out/seed1/linear_m2 out/seed2/linear_m2 out/seed3/linear_m2
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+from postutil import PostError, run_main, write_csv
+
+QUANTITIES = (("bridge_liquid_content", "C (bridge liquid) [mm^2]"), ("bridge_volume_mean", "C (Q_b) [mm^2]"))
+
+
+def load(path):
+    p = path
+    if os.path.isdir(p):
+        p = os.path.join(p, "post", "summary.json") if not os.path.exists(os.path.join(p, "summary.json")) \
+            else os.path.join(p, "summary.json")
+    if not os.path.exists(p):
+        raise PostError("%s: no summary.json (run post/pipeline.py first)" % path)
+    with open(p) as fh:
+        return json.load(fh)
+
+
+def stats(values):
+    v = np.array([x for x in values if x is not None and math.isfinite(x)])
+    if len(v) == 0:
+        return math.nan, math.nan, math.nan
+    sd = float(v.std(ddof=1)) if len(v) > 1 else math.nan
+    return float(v.mean()), sd, sd / math.sqrt(len(v)) if len(v) > 1 else math.nan
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="runs_table.py", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+                                description=__doc__.split("\n\n")[0])
+    p.add_argument("runs", nargs="+", help="run folders (or their summary.json)")
+    p.add_argument("--csv", help="also write the table as CSV")
+    p.add_argument("--by", help="group by this run.json key (e.g. youngs) instead of one group")
+    args = p.parse_args(argv)
+    rows = []
+    for r in args.runs:
+        s = load(r)
+        byq = s.get("continuum_by_quantity") or {}
+        cons = s.get("conservation") or {}
+        key = None
+        if args.by:
+            rs = s.get("run_settings")
+            key = json.load(open(rs)).get(args.by) if rs and os.path.exists(rs) else None
+        rows.append({"run": os.path.basename(os.path.normpath(s.get("run_dir") or r)), "group": key,
+                     "C_liquid": (byq.get("bridge_liquid_content") or {}).get("C_mm2"),
+                     "C_qb": (byq.get("bridge_volume_mean") or {}).get("C_mm2"),
+                     "res_liquid": (byq.get("bridge_liquid_content") or {}).get("residual_over_no_transport"),
+                     "res_qb": (byq.get("bridge_volume_mean") or {}).get("residual_over_no_transport"),
+                     "depletion": (s.get("depletion") or {}).get("value"),
+                     "bridges_first": cons.get("bridges_first"), "bridges_last": cons.get("bridges_last"),
+                     "shear": (s["windows"][-1].get("shear_text") if s.get("windows") else None)})
+    fmt = lambda v, f="%.4g": (f % v) if v is not None and math.isfinite(v) else "n/a"  # noqa: E731
+    print("%-28s %-22s %10s %8s %10s %8s %9s %s" % ("run", "sheared", "C_liq", "res", "C_Q_b", "res",
+                                                    "deplet.", "bridges"))
+    for r in rows:
+        print("%-28s %-22s %10s %8s %10s %8s %8s%% %s -> %s" % (
+            r["run"][:28], r["shear"] or "", fmt(r["C_liquid"]), fmt(r["res_liquid"], "%.2f"), fmt(r["C_qb"]),
+            fmt(r["res_qb"], "%.2f"), fmt(100 * r["depletion"] if r["depletion"] is not None else None, "%.1f"),
+            fmt(r["bridges_first"], "%d"), fmt(r["bridges_last"], "%d")))
+    groups = sorted({r["group"] for r in rows}, key=lambda g: (g is None, g))
+    for g in groups:
+        sel = [r for r in rows if r["group"] == g]
+        for col, label in (("C_liquid", "C fitted to the bridge liquid per volume"), ("C_qb", "C fitted to Q_b")):
+            m, sd, se = stats([r[col] for r in sel])
+            print("%s%s: %s mm^2, sd %s, standard error %s over %d run(s)"
+                  % ("" if g is None else "%s = %s: " % (args.by, g), label, fmt(m), fmt(sd), fmt(se), len(sel)))
+    if args.csv:
+        write_csv(args.csv, {k: np.array([np.nan if r[k] is None else r[k] for r in rows], dtype=float)
+                             for k in ("C_liquid", "C_qb", "res_liquid", "res_qb", "depletion", "bridges_first",
+                                       "bridges_last")})
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(run_main(main, prog="runs_table.py"))
