@@ -38,7 +38,7 @@ from typing import List, Optional, Tuple
 import numpy as np
 
 import dumpio
-from postutil import (PostError, add_progress_options, parse_range, parse_windows,
+from postutil import (HelpFormatter, PostError, add_progress_options, parse_range, parse_windows,
                       run_main, write_csv)
 
 GEOMETRIES = ("linear", "circular")
@@ -587,6 +587,7 @@ def plot_window(grid, res, path, title=""):
 
 def build_parser():
     p = argparse.ArgumentParser(
+        formatter_class=HelpFormatter,
         prog="bin_liquid.py",
         description="Bin liquid content, bridge volumes, velocities and |gamma_dot| of a "
                     "split-bottom run on an (x, z) (linear) or (r, z) (circular) grid; average "
@@ -595,7 +596,7 @@ def build_parser():
         epilog="Example: bin_liquid.py --geometry linear --atoms 'run/atoms.*.dump.gz' "
                "--bridges 'run/bridges.*.dump.gz' --windows 0:100000,900000: --csv bins.csv "
                "--png bins.png")
-    p.add_argument("--geometry", choices=GEOMETRIES, required=True)
+    p.add_argument("--geometry", choices=GEOMETRIES, required=True, help="cell: linear (x, z bins) or circular (r, z)")
     p.add_argument("--atoms", nargs="+", metavar="DUMP",
                    help="atoms dump file(s) or quoted glob(s) (dump custom: id type x y z vx vy vz "
                         "radius c_liquid, any order)")
@@ -605,8 +606,8 @@ def build_parser():
                    help="bridge column mapping, e.g. 'id_i,id_j,x,y,z,volume' or "
                         "'x=3,y=4,z=5,volume=c_br[6]' (default: %s)" % ",".join(dumpio.BRIDGE_COLUMNS))
     p.add_argument("--liquid-column", help="atoms column with the liquid per grain (default c_liquid)")
-    p.add_argument("--bin-width-mm", type=float, default=2.5, help="bin size in x or r [mm] (2.5)")
-    p.add_argument("--bin-height-mm", type=float, default=1.0, help="bin size in z [mm] (1.0)")
+    p.add_argument("--bin-width-mm", type=float, default=2.5, help="bin size in x or r [mm]")
+    p.add_argument("--bin-height-mm", type=float, default=1.0, help="bin size in z [mm]")
     p.add_argument("--a-range-mm", metavar="LO:HI",
                    help="binned range in x or r [mm] (default: box in x; 100:180 for circular)")
     p.add_argument("--z-range-mm", metavar="LO:HI", help="binned range in z [mm] (default: box)")
@@ -614,7 +615,7 @@ def build_parser():
     p.add_argument("--sector-angle", default="auto",
                    help="circular: simulated sector angle [rad], or 'auto' = angular span of the "
                         "grains of the first snapshot (default), or 'full' = 2 pi")
-    p.add_argument("--axis-mm", default="0,0", metavar="X,Y", help="circular: axis position [mm] (0,0)")
+    p.add_argument("--axis-mm", default="0,0", metavar="X,Y", help="circular: axis position [mm]")
     p.add_argument("--from-step", type=int, help="one window: first step")
     p.add_argument("--to-step", type=int, help="one window: last step")
     p.add_argument("--windows", metavar="A:B,C:D", help="several windows (inclusive step ranges)")
@@ -626,8 +627,8 @@ def build_parser():
     p.add_argument("--wall-speed", type=float,
                    help="relative speed V of the two bottom halves [m/s] (linear) or of the rim at "
                         "the slit (circular); adds gamma_dot_per_disp = |gamma_dot|/V [1/m]")
-    p.add_argument("--csv", default="bins.csv", help="output CSV (bins.csv)")
-    p.add_argument("--png", default="bins.png", help="quick-look PNG ('' for none) (bins.png)")
+    p.add_argument("--csv", default="bins.csv", help="output CSV")
+    p.add_argument("--png", default="bins.png", help="quick-look PNG ('' for none)")
     p.add_argument("--plot-window", default="last", help="window shown in the PNG: first, last, N")
     add_progress_options(p)
     return p

@@ -42,7 +42,7 @@ from typing import Dict, NamedTuple, Optional
 
 import numpy as np
 
-from postutil import PostError, ProgressBar, add_progress_options, run_main
+from postutil import HelpFormatter, PostError, ProgressBar, add_progress_options, run_main
 
 #: Canonical bridge columns of ``compute liquid/bridge/local`` in dump order.
 BRIDGE_COLUMNS = ("id_i", "id_j", "x", "y", "z", "volume", "gap", "pressure", "force")
@@ -453,6 +453,7 @@ def read_bridges(patterns, mapping=None, required=("x", "y", "z", "volume"), **k
 def main(argv=None):
     """Command line: summarise the snapshots of dump files."""
     parser = argparse.ArgumentParser(
+        formatter_class=HelpFormatter,
         prog="dumpio.py",
         description="Check and summarise LIGGGHTS text dumps (plain or gzip, "
                     "one or many snapshots per file): one line per snapshot.")

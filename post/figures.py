@@ -30,7 +30,7 @@ import sys
 import numpy as np
 
 import dumpio
-from postutil import (PostError, add_progress_options, parse_range, read_csv, require_columns,
+from postutil import (HelpFormatter, PostError, add_progress_options, parse_range, read_csv, require_columns,
                       rows_of_window, run_main, select_window, write_csv)
 
 
@@ -418,7 +418,7 @@ def fig2b(args):
 # ------------------------------------------------------------------ CLI ---
 
 def build_parser():
-    fmt = argparse.ArgumentDefaultsHelpFormatter
+    fmt = HelpFormatter
     p = argparse.ArgumentParser(
         prog="figures.py", formatter_class=fmt,
         description="Figures of the paper's kind (PNG), drawn from the tables of the pipeline: fig3 "

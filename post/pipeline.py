@@ -38,7 +38,7 @@ import bin_liquid
 import continuum
 import dumpio
 import shear_band
-from postutil import (PostError, add_progress_options, progress_iter, rows_of_window, run_main,
+from postutil import (HelpFormatter, PostError, add_progress_options, progress_iter, rows_of_window, run_main,
                       write_csv)
 from runinfo import liquid_conservation, read_run_settings, timestep_from_log
 
@@ -182,7 +182,7 @@ class RunSettings:
 def build_parser():
     p = argparse.ArgumentParser(
         prog="pipeline.py",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
         description="Post-process a run folder: bin, fit the shear band, fit C of the continuum "
                     "model (liquid-continuum) to the bridge liquid per volume and to Q_b, draw the "
                     "figures and print a summary (depletion in the band, C, liquid conservation). "

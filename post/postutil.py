@@ -11,6 +11,7 @@ Conventions used by every script in post/:
     (bad option) is argparse's, exit status 2.
 """
 
+import argparse
 import csv
 import math
 import os
@@ -22,6 +23,18 @@ import numpy as np
 
 class PostError(Exception):
     """A data or input error that a script reports as ``error: ...``."""
+
+
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """--help shows every option's default: appended as "(default: X)" unless the help
+    text already says it or there is none (None, store_true's False)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "%(default)" in text or "default" in text or action.default in (None, False, argparse.SUPPRESS) \
+                or not action.option_strings:
+            return text
+        return text + " (default: %(default)s)"
 
 
 class ProgressBar:

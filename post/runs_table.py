@@ -18,7 +18,7 @@ import sys
 
 import numpy as np
 
-from postutil import PostError, run_main, write_csv
+from postutil import HelpFormatter, PostError, run_main, write_csv
 
 QUANTITIES = (("bridge_liquid_content", "C (bridge liquid) [mm^2]"), ("bridge_volume_mean", "C (Q_b) [mm^2]"))
 
@@ -43,7 +43,7 @@ def stats(values):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(prog="runs_table.py", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    p = argparse.ArgumentParser(prog="runs_table.py", formatter_class=HelpFormatter,
                                 description=__doc__.split("\n\n")[0])
     p.add_argument("runs", nargs="+", help="run folders (or their summary.json)")
     p.add_argument("--csv", help="also write the table as CSV")

@@ -30,7 +30,7 @@ import numpy as np
 from scipy.optimize import curve_fit
 from scipy.special import erf
 
-from postutil import (PostError, read_csv, require_columns, rows_of_window, run_main,
+from postutil import (HelpFormatter, PostError, read_csv, require_columns, rows_of_window, run_main,
                       select_window, write_csv)
 
 
@@ -297,7 +297,7 @@ def fits_table(window, zs, fits):
 def build_parser():
     p = argparse.ArgumentParser(
         prog="shear_band.py",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
         description="Fit v(x)/V = 1/2 + 1/2 erf((x - x_c)/W) (linear cell) or "
                     "omega(r)/Omega = 1/2 + 1/2 erf((r - R_c)/W) (circular cell) at each height "
                     "of the binned velocity field of bin_liquid.py; write centre and width per "
@@ -305,18 +305,18 @@ def build_parser():
                     "law (check before relying on it).",
         epilog="Example: shear_band.py bins.csv --window last --csv band.csv --png band.png")
     p.add_argument("bins", help="CSV written by bin_liquid.py")
-    p.add_argument("--window", default="last", help="window to fit: first, last, N or 'all' (last)")
+    p.add_argument("--window", default="last", help="window to fit: first, last, N or 'all'")
     p.add_argument("--v-low", type=float,
                    help="fix the plateau at small x/r [m/s, or 1/s for omega] (default: fitted)")
     p.add_argument("--v-high", type=float, help="fix the plateau at large x/r (default: fitted)")
-    p.add_argument("--min-points", type=int, default=5, help="minimum bins per height (5)")
+    p.add_argument("--min-points", type=int, default=5, help="minimum bins per height")
     p.add_argument("--z-min-mm", type=float, help="skip heights below this [mm]")
     p.add_argument("--height-mm", type=float,
                    help="filling height H [mm] for the literature law (default: from solid fraction)")
     p.add_argument("--r-slit-mm", type=float, help="slit: x (linear) or R_s (circular) [mm] "
                                                    "(default: run.json next to BINS' folder, else 25 / 150)")
-    p.add_argument("--csv", default="band.csv", help="output CSV (band.csv)")
-    p.add_argument("--png", default="band.png", help="output PNG ('' for none) (band.png)")
+    p.add_argument("--csv", default="band.csv", help="output CSV")
+    p.add_argument("--png", default="band.png", help="output PNG ('' for none)")
     return p
 
 

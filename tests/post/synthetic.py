@@ -38,7 +38,7 @@ from scipy.special import erf
 
 import bin_liquid
 import fv_oracle
-from postutil import run_main
+from postutil import HelpFormatter, run_main
 
 ATOM_HEADER = "id type x y z vx vy vz radius c_liquid"
 BRIDGE_HEADER = " ".join("c_br[%d]" % k for k in range(1, 10))
@@ -371,6 +371,7 @@ def make_circular_run(outdir, spec=None, depletion=None, per_file=True, gz=False
 
 def main(argv=None):
     p = argparse.ArgumentParser(
+        formatter_class=HelpFormatter,
         prog="synthetic.py",
         description="Write a synthetic split-bottom run (dumps and log) for testing the "
                     "post-processing tools.")
