@@ -11,6 +11,7 @@ Conventions used by every script in post/:
     (bad option) is argparse's, exit status 2.
 """
 
+import argparse
 import csv
 import math
 import os
@@ -22,6 +23,18 @@ import numpy as np
 
 class PostError(Exception):
     """A data or input error that a script reports as ``error: ...``."""
+
+
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """--help shows every option's default: appended as "(default: X)" unless the help
+    text already says it or there is none (None, store_true's False)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "%(default)" in text or "default" in text or action.default in (None, False, argparse.SUPPRESS) \
+                or not action.option_strings:
+            return text
+        return text + " (default: %(default)s)"
 
 
 class ProgressBar:
@@ -69,6 +82,20 @@ class ProgressBar:
             self.stream.write("\n")
             self.stream.flush()
             self._shown = False
+
+
+def progress_iter(items, label, enabled=None):
+    """Iterate over ``items`` with a tqdm progress bar on stderr when tqdm is installed
+    (Debian: python3-tqdm) and ``enabled`` is True, or None and stderr is a terminal;
+    plain iteration otherwise (no tqdm: silently none)."""
+    items = list(items)
+    if enabled is False or (enabled is None and not sys.stderr.isatty()):
+        return iter(items)
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return iter(items)
+    return iter(tqdm(items, desc=label, leave=False, file=sys.stderr))
 
 
 def add_progress_options(parser):
