@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <string>
 
 #include "atom.h"
 #include "comm.h"
@@ -116,14 +117,20 @@ double illinois_root(F&& f, Bracket b, double tolerance) {
   return b.hi;
 }
 
-double parse_positive(Error* error, const char* keyword, const char* value) {
+// A keyword's number: all of `value` must be a finite number (no "1e-10x",
+// "nan" or "inf"); false otherwise.
+bool parse_finite(const char* value, double& v) {
   char* end = nullptr;
-  const double v = strtod(value, &end);
-  if (end == value || *end != '\0' || !(v > 0.0)) {
+  v = strtod(value, &end);
+  return end != value && *end == '\0' && std::isfinite(v);
+}
+
+double parse_positive(Error* error, Fix* fix, const char* keyword, const char* value) {
+  double v = 0.0;
+  if (!parse_finite(value, v) || !(v > 0.0)) {
     char msg[256];
-    snprintf(msg, sizeof msg, "fix liquid/bridge: %s needs a number > 0, got '%s'", keyword,
-             value);
-    error->all(FLERR, msg);
+    snprintf(msg, sizeof msg, "%s needs a finite number > 0, got '%s'", keyword, value);
+    error->fix_error(FLERR, fix, msg);
   }
   return v;
 }
@@ -134,7 +141,7 @@ double parse_positive(Error* error, const char* keyword, const char* value) {
 
 FixLiquidBridge::FixLiquidBridge(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
   if (!atom->radius_flag || !atom->tag_enable)
-    error->all(FLERR, "fix liquid/bridge requires atom_style granular (radii and atom IDs)");
+    error->fix_error(FLERR, this, "requires atom_style granular (radii and atom IDs)");
   parse_arguments(narg, arg);
 
   vector_flag = 1;
@@ -159,56 +166,89 @@ FixLiquidBridge::~FixLiquidBridge() {
 
 void FixLiquidBridge::parse_arguments(int narg, char** arg) {
   char msg[512];
+  auto fail = [&](const char* text) { error->fix_error(FLERR, this, text); };
+  // One fix holds all the liquid of the bridges (the cohesion model connects
+  // to the first one); redefining it under the same ID replaces it.
+  for (int f = 0; f < modify->nfix; ++f)
+    if (modify->fix[f] && strcmp(modify->fix[f]->style, style) == 0 &&
+        strcmp(modify->fix[f]->id, id) != 0) {
+      snprintf(msg, sizeof msg,
+               "a fix liquid/bridge (id %s) exists already; only one may hold the liquid "
+               "(redefine it with the same ID to change settings)", modify->fix[f]->id);
+      fail(msg);
+    }
+  // The bridge bookkeeping needs each pair once per owner (physics.md
+  // section 5): LIGGGHTS' granular pair styles need newton off anyway.
+  if (force->newton_pair) fail("requires newton off (the granular default); remove 'newton on'");
+  std::vector<std::string> seen;
   for (int iarg = 3; iarg < narg; iarg += 2) {
     const char* key = arg[iarg];
     if (iarg + 1 >= narg) {
-      snprintf(msg, sizeof msg, "fix liquid/bridge: keyword '%s' needs a value", key);
-      error->all(FLERR, msg);
+      snprintf(msg, sizeof msg, "keyword '%s' needs a value", key);
+      fail(msg);
     }
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+      snprintf(msg, sizeof msg, "keyword '%s' is given twice", key);
+      fail(msg);
+    }
+    seen.emplace_back(key);
     const char* value = arg[iarg + 1];
     if (strcmp(key, "model") == 0) {
       if (strcmp(value, "migration") == 0) model_ = Model::Migration;
       else if (strcmp(value, "suction") == 0) model_ = Model::Suction;
       else {
-        snprintf(msg, sizeof msg,
-                 "fix liquid/bridge: model must be 'migration' or 'suction', got '%s'", value);
-        error->all(FLERR, msg);
+        snprintf(msg, sizeof msg, "model must be 'migration' or 'suction', got '%s'", value);
+        fail(msg);
       }
     } else if (strcmp(key, "initial_volume") == 0) {
-      initial_volume_ = parse_positive(error, key, value);
+      initial_volume_ = parse_positive(error, this, key, value);
     } else if (strcmp(key, "liquid_content") == 0) {
-      liquid_content_ = parse_positive(error, key, value);
+      liquid_content_ = parse_positive(error, this, key, value);
     } else if (strcmp(key, "formation_volume") == 0) {
-      formation_volume_ = parse_positive(error, key, value);
+      formation_volume_ = parse_positive(error, this, key, value);
     } else if (strcmp(key, "max_bridge_volume") == 0) {
-      max_bridge_volume_ = parse_positive(error, key, value);
+      max_bridge_volume_ = parse_positive(error, this, key, value);
     } else if (strcmp(key, "mu") == 0) {
-      char* end = nullptr;
-      mu_ = strtod(value, &end);
-      if (end == value || *end != '\0' || mu_ < 0.0) {
-        snprintf(msg, sizeof msg, "fix liquid/bridge: mu needs a number >= 0, got '%s'", value);
-        error->all(FLERR, msg);
+      if (!parse_finite(value, mu_) || mu_ < 0.0) {
+        snprintf(msg, sizeof msg, "mu needs a finite number >= 0, got '%s'", value);
+        fail(msg);
       }
     } else if (strcmp(key, "every") == 0) {
-      suction_every_ = static_cast<int>(parse_positive(error, key, value));
-      if (suction_every_ < 1 || std::to_string(suction_every_) != value)
-        error->all(FLERR, "fix liquid/bridge: every needs a whole number >= 1");
+      // A whole number written any way strtod reads it: 10, 1e3 (= 1000), 20.0.
+      double n = 0.0;
+      if (!parse_finite(value, n) || n < 1.0 || n > 2147483647.0 || n != std::floor(n)) {
+        snprintf(msg, sizeof msg, "every needs a whole number from 1 to 2147483647, got '%s'",
+                 value);
+        fail(msg);
+      }
+      suction_every_ = static_cast<int>(n);
     } else if (strcmp(key, "walls") == 0) {
-      if (strcmp(value, "hydrophobic") != 0)
-        error->all(FLERR, "fix liquid/bridge: walls can only be 'hydrophobic' (no wall "
-                          "contact holds liquid, as in the paper)");
+      if (strcmp(value, "hydrophobic") != 0) {
+        snprintf(msg, sizeof msg,
+                 "walls can only be 'hydrophobic' (no wall contact holds liquid, as in the "
+                 "paper), got '%s'", value);
+        fail(msg);
+      }
     } else {
       snprintf(msg, sizeof msg,
-               "fix liquid/bridge: unknown keyword '%s' (known: model, initial_volume, "
-               "liquid_content, formation_volume, max_bridge_volume, mu, every, walls)", key);
-      error->all(FLERR, msg);
+               "unknown keyword '%s' (known: model, initial_volume, liquid_content, "
+               "formation_volume, max_bridge_volume, mu, every, walls)", key);
+      fail(msg);
     }
   }
   if ((initial_volume_ > 0.0) == (liquid_content_ > 0.0))
-    error->all(FLERR, "fix liquid/bridge: give exactly one of initial_volume or liquid_content");
+    fail("give exactly one of initial_volume or liquid_content");
   if (liquid_content_ >= 1.0)
-    error->all(FLERR, "fix liquid/bridge: liquid_content is a fraction of the solid volume "
-                      "and must be < 1 (pendular regime: about 0.001 to 0.05)");
+    fail("liquid_content is a fraction of the solid volume and must be < 1 (pendular "
+         "regime: about 0.001 to 0.05)");
+  if (model_ == Model::Suction && mu_ > 0.0)
+    fail("mu (film flow between bridges) belongs to model migration; model suction sets one "
+         "pressure for all bridges and has no film flow: remove mu");
+  if (model_ == Model::Migration && suction_every_ != 1 && comm->me == 0) {
+    snprintf(msg, sizeof msg,
+             "Fix liquid/bridge (id %s): every applies to model suction only; ignored", id);
+    error->warning(FLERR, msg);
+  }
 }
 
 int FixLiquidBridge::setmask() { return POST_FORCE; }
@@ -278,16 +318,46 @@ double FixLiquidBridge::required_contact_distance_factor() {
   return 1.0 + covered_gap_factor_;
 }
 
-void FixLiquidBridge::init() {
+// Checks at every init (run, minimize), before the tables are built.
+void FixLiquidBridge::check_setup_prerequisites() {
+  char msg[384];
+  if (update->whichflag == 2)
+    error->fix_error(FLERR, this, "minimize is not supported: bridges would neither rupture nor "
+                                  "form while the grains move (use run, e.g. with fix viscous)");
+  int nfixes = 0;
+  for (int f = 0; f < modify->nfix; ++f)
+    if (strcmp(modify->fix[f]->style, style) == 0) ++nfixes;
+  if (nfixes > 1)
+    error->fix_error(FLERR, this, "only one fix liquid/bridge may hold the liquid; unfix the "
+                                  "others");
+  // A grain of radius <= 0 has no surface to hold liquid (and no s_c).
+  int bad_local = 0, bad = 0;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if ((atom->mask[i] & groupbit) && !(atom->radius[i] > 0.0 && std::isfinite(atom->radius[i]))) {
+      bad_local = static_cast<int>(atom->tag[i]);
+      break;
+    }
+  MPI_Allreduce(&bad_local, &bad, 1, MPI_INT, MPI_MAX, world);
+  if (bad) {
+    snprintf(msg, sizeof msg,
+             "grain with atom ID %d (and maybe others) has radius <= 0; every grain of the "
+             "fix group needs a radius > 0 (set ... diameter)", bad);
+    error->fix_error(FLERR, this, msg);
+  }
   if (!contact_)
-    error->all(FLERR, "fix liquid/bridge requires pair_style gran with cohesion liquid/bridge");
-  pair_ = static_cast<PairGran*>(force->pair_match("gran", 0));
-  if (!pair_) error->all(FLERR, "fix liquid/bridge requires pair_style gran");
+    error->fix_error(FLERR, this, "requires pair_style gran with cohesion liquid/bridge");
   if (force->newton_pair)
-    error->all(FLERR, "fix liquid/bridge requires newton off (the granular default)");
+    error->fix_error(FLERR, this, "requires newton off (the granular default)");
+}
+
+void FixLiquidBridge::init() {
+  check_setup_prerequisites();
+  pair_ = static_cast<PairGran*>(force->pair_match("gran", 0));
+  if (!pair_) error->fix_error(FLERR, this, "requires pair_style gran");
   if (neighbor->contactDistanceFactor < 1.0 + covered_gap_factor_ * (1.0 - 1e-12))
-    error->all(FLERR, "fix liquid/bridge: neighbor contact_distance_factor too small for "
-                      "max_bridge_volume (internal: cohesion model did not register it)");
+    error->fix_error(FLERR, this, "neighbor contact_distance_factor too small for "
+                                  "max_bridge_volume (internal: cohesion model did not "
+                                  "register it)");
   contact_->prepare_tables(rmin_, rmax_);
   if (model_ == Model::Suction && contact_->force_law() == capillary::ForceLaw::Off && comm->me == 0)
     error->warning(FLERR, "fix liquid/bridge: model suction with capillary_force off");
@@ -465,9 +535,9 @@ void FixLiquidBridge::check_film_flow_stability() {
   if (worst >= 1.0) {
     char msg[384];
     snprintf(msg, sizeof msg,
-             "fix liquid/bridge: film flow with mu = %g and timestep %g is unstable "
+             "film flow with mu = %g and timestep %g is unstable "
              "(mu*dt*n*|dP/dV| = %g >= 1); lower mu or the timestep", mu_, update->dt, worst);
-    error->all(FLERR, msg);
+    error->fix_error(FLERR, this, msg);
   }
 }
 
@@ -727,9 +797,9 @@ void FixLiquidBridge::film_flow_stage() {
     if (V + dV <= 0.5 * V) {
       char msg[384];
       snprintf(msg, sizeof msg,
-               "fix liquid/bridge: film flow is unstable with mu = %g and timestep %g "
+               "Fix liquid/bridge (id %s): film flow is unstable with mu = %g and timestep %g "
                "(a bridge of %g m^3 would lose %g m^3 in one step); lower mu or the timestep",
-               mu_, update->dt, V, -dV);
+               id, mu_, update->dt, V, -dV);
       error->one(FLERR, msg);
     }
     *c.volume = V + dV;
