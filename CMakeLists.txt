@@ -13,8 +13,22 @@ option(LIQUID_BUILD_LIGGGHTS "Build the LIGGGHTS styles and liggghts-liquid" ON)
 option(LIQUID_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LIQUID_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
+option(LIQUID_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (tools/test.sh --sanitize)" OFF)
+option(LIQUID_FUZZ "Add the libFuzzer targets of fuzz/ as CTest tests (needs clang++; tools/test.sh --sanitize)" OFF)
+
 # Warnings for our code only; third-party headers come in as SYSTEM includes.
 set(LIQUID_WARNINGS -Wall -Wextra)
+
+# Sanitizers for everything built here (our code and liggghts-liquid); the
+# system LIGGGHTS library is not instrumented, only linked into an
+# instrumented executable. Any UB report aborts (no recovery), so a test
+# that triggers one fails. Run-time options: tools/sanitizer/ and
+# doc/testing.md.
+if(LIQUID_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
@@ -32,4 +46,7 @@ if(LIQUID_BUILD_TESTS)
 endif()
 if(LIQUID_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(LIQUID_BUILD_TESTS AND LIQUID_FUZZ)
+  add_subdirectory(fuzz)
 endif()

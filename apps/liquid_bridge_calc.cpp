@@ -25,15 +25,17 @@
 #include "capillary/laplace_table.h"
 #include "capillary/rupture.h"
 #include "capillary/willett.h"
+#include "calc_table.h"
 
 namespace {
+
+using liquid_calc::InputError;
+using liquid_calc::Row;
 
 constexpr const char* kProgram = "liquid-bridge-calc";
 constexpr int kExitInput = 1;
 constexpr int kExitUsage = 2;
 
-const std::vector<std::string> kInputColumns = {"R1",        "R2",        "volume",
-                                                "separation", "theta_deg", "gamma"};
 const std::vector<std::string> kOutputColumns = {
     "force_willett", "force_willett_simple", "force_laplace", "pressure_laplace",
     "rupture_distance"};
@@ -87,12 +89,6 @@ struct Options {
   bool help = false;
 };
 
-/// A failure tied to an input line (line 0: not tied to a line).
-struct InputError {
-  long line;
-  std::string what;
-};
-
 [[noreturn]] void usage_error(const std::string& what) {
   std::cerr << kProgram << ": " << what << "\n"
             << "Try '" << kProgram << " --help'.\n";
@@ -125,75 +121,6 @@ Options parse_options(int argc, char** argv) {
   return options;
 }
 
-std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string::size_type pos = 0;
-  while (true) {
-    pos = line.find_first_not_of(" \t", pos);
-    if (pos == std::string::npos) break;
-    const auto end = line.find_first_of(" \t", pos);
-    fields.push_back(line.substr(pos, end == std::string::npos ? end : end - pos));
-    if (end == std::string::npos) break;
-    pos = end;
-  }
-  return fields;
-}
-
-/// Blank, or a comment whose first non-blank character is '#'.
-bool is_skipped(const std::string& line) {
-  const auto pos = line.find_first_not_of(" \t");
-  return pos == std::string::npos || line[pos] == '#';
-}
-
-std::string join(const std::vector<std::string>& fields) {
-  std::string s;
-  for (std::size_t i = 0; i < fields.size(); ++i) s += (i ? "\t" : "") + fields[i];
-  return s;
-}
-
-void check_header(const std::vector<std::string>& fields, long line) {
-  if (fields != kInputColumns) {
-    std::string got;
-    for (std::size_t i = 0; i < fields.size(); ++i) got += (i ? " " : "") + fields[i];
-    throw InputError{line, "bad header '" + got + "' (expected '" +
-                               "R1 R2 volume separation theta_deg gamma')"};
-  }
-}
-
-double parse_number(const std::string& text, const std::string& column, long line) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(begin, &end);
-  if (end == begin || *end != '\0')
-    throw InputError{line, column + " '" + text + "' is not a number"};
-  if (!std::isfinite(value) || errno == ERANGE)
-    throw InputError{line, column + " '" + text + "' is not a finite number"};
-  return value;
-}
-
-/// One input row, in the units of the input (theta in degrees).
-struct Row {
-  double R1, R2, volume, separation, theta_deg, gamma;
-};
-
-Row parse_row(const std::vector<std::string>& fields, long line) {
-  if (fields.size() != kInputColumns.size())
-    throw InputError{line, "expected " + std::to_string(kInputColumns.size()) +
-                               " columns, found " + std::to_string(fields.size())};
-  double v[6];
-  for (std::size_t i = 0; i < 6; ++i) v[i] = parse_number(fields[i], kInputColumns[i], line);
-  const Row row{v[0], v[1], v[2], v[3], v[4], v[5]};
-  auto reject = [&](const std::string& what) { throw InputError{line, what}; };
-  if (row.R1 <= 0.0) reject("radius R1 = " + fields[0] + " must be positive");
-  if (row.R2 <= 0.0) reject("radius R2 = " + fields[1] + " must be positive");
-  if (row.volume < 0.0) reject("volume = " + fields[2] + " must not be negative");
-  if (!(row.theta_deg >= 0.0 && row.theta_deg < 90.0))
-    reject("theta_deg = " + fields[4] + " is outside [0, 90)");
-  if (row.gamma <= 0.0) reject("gamma = " + fields[5] + " must be positive");
-  return row;
-}
-
 /// The five computed columns of one bridge.
 struct Result {
   double force_willett = 0.0;
@@ -223,6 +150,12 @@ Result compute(const Row& row, capillary::RuptureLaw rupture) {
     r.pressure_laplace = table.pressure(p, V, s);
   }
   return r;
+}
+
+std::string join(const std::vector<std::string>& fields) {
+  std::string s;
+  for (std::size_t i = 0; i < fields.size(); ++i) s += (i ? "\t" : "") + fields[i];
+  return s;
 }
 
 std::string format_number(double x) {
@@ -261,32 +194,19 @@ std::string format_row(const std::vector<std::string>& fields, const Result& r) 
 
 /// Reads the table from in, writes the result to out; throws InputError.
 void run(std::istream& in, std::ostream& out, const Options& options) {
-  std::string line;
-  long number = 0;
-  bool have_header = false;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF input
-    if (is_skipped(line)) continue;
-    const auto fields = split_fields(line);
-    if (!have_header) {
-      check_header(fields, number);
-      out << join(kInputColumns) << '\t' << join(kOutputColumns) << '\n';
-      have_header = true;
-      continue;
-    }
-    const Row row = parse_row(fields, number);
-    warn_if_outside_table(row, number);
-    Result result;
-    try {
-      result = compute(row, options.rupture);
-    } catch (const std::exception& e) {
-      throw InputError{number, std::string("cannot compute this bridge: ") + e.what()};
-    }
-    out << format_row(fields, result) << '\n';
-  }
-  if (!have_header)
-    throw InputError{0, "no header line (expected 'R1 R2 volume separation theta_deg gamma')"};
+  liquid_calc::read_table(
+      in,
+      [&] { out << join(liquid_calc::input_columns()) << '\t' << join(kOutputColumns) << '\n'; },
+      [&](const Row& row, const std::vector<std::string>& fields, long number) {
+        warn_if_outside_table(row, number);
+        Result result;
+        try {
+          result = compute(row, options.rupture);
+        } catch (const std::exception& e) {
+          throw InputError{number, std::string("cannot compute this bridge: ") + e.what()};
+        }
+        out << format_row(fields, result) << '\n';
+      });
 }
 
 }  // namespace

@@ -144,6 +144,21 @@ void BM_LaplaceTableForce(benchmark::State& state) {
 }
 BENCHMARK(BM_LaplaceTableForce);
 
+// First use of a new contact angle: the build of the two radius-ratio nodes
+// a near-monodisperse pair needs (target: well under 2 s per node; this was
+// a wall-clock assertion in tests/capillary/test_laplace_table.cpp). Each
+// iteration uses a fresh table, not the shared cache.
+void BM_LaplaceTableNodeBuild(benchmark::State& state) {
+  const double theta = capillary::degrees_to_radians(12.5);
+  const capillary::BridgeParams p{1e-3, 1.001e-3, theta, 0.05};
+  for (auto _ : state) {
+    capillary::LaplaceTable table(theta);
+    benchmark::DoNotOptimize(table.pressure(p, 1e-12, 1e-6));
+    if (table.built_nodes() != 2) state.SkipWithError("expected two ratio nodes");
+  }
+}
+BENCHMARK(BM_LaplaceTableNodeBuild)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 }  // namespace
 
 BENCHMARK_MAIN();

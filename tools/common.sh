@@ -15,6 +15,8 @@ LIQUID_DEBS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib python3-scipy python3-pytest
 )
+# Only for tools/test.sh --sanitize: libFuzzer (clang), valgrind memcheck.
+LIQUID_SANITIZE_DEBS=(clang-14 libclang-rt-14-dev valgrind)
 
 log() { printf '[%s] %s\n' "$(date +%H:%M:%S)" "$*"; }
 
@@ -63,10 +65,23 @@ configure_and_build() {
   cmake --build "$BUILD_DIR" -j "$JOBS"
 }
 
-# The set-up every tool starts with: packages, MPI environment, build.
+# Run-time options of AddressSanitizer / UndefinedBehaviorSanitizer for the
+# sanitizer build (tools/test.sh --sanitize; doc/testing.md): stop at the
+# first report, and leave leak checking to LeakSanitizer with the
+# suppressions of tools/sanitizer/lsan.supp (Open MPI and LIGGGHTS keep
+# allocations alive until exit that are not ours).
+setup_sanitizer_env() {
+  local supp="$REPO_ROOT/tools/sanitizer"
+  export ASAN_OPTIONS="abort_on_error=0:halt_on_error=1:detect_leaks=1:detect_odr_violation=0:exitcode=86${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+  export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$supp/ubsan.supp${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+}
+
+# The set-up every tool starts with: packages, MPI environment, build
+# (arguments: extra cmake options).
 prepare_build() {
   install_missing_packages
   setup_mpi_env
   mkdir -p "$BUILD_DIR"
-  configure_and_build
+  configure_and_build "$@"
 }

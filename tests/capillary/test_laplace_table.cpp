@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <random>
 #include <thread>
@@ -212,15 +211,12 @@ TEST(LaplaceTableTest, SharedPerContactAngleAndThreadSafe) {
   // Two threads trigger the build of the same nodes concurrently.
   const BridgeParams p{1e-3, 1.001e-3, theta, 0.05};
   double results[2] = {0.0, 0.0};
-  const auto start = std::chrono::steady_clock::now();
   std::thread t0([&] { results[0] = a->pressure(p, 1e-12, 1e-6); });
   std::thread t1([&] { results[1] = a->pressure(p, 1e-12, 1e-6); });
   t0.join();
   t1.join();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(results[0], results[1]);
-  EXPECT_EQ(a->built_nodes(), 2);
-  EXPECT_LT(seconds, 4.0);  // two ratio nodes, each well under 2 s
+  EXPECT_EQ(a->built_nodes(), 2);  // (its build time: bench/, BM_LaplaceTableNodeBuild)
 }
 
 }  // namespace

@@ -15,3 +15,22 @@ foreach(name foundation bridge_mechanics bad_input conservation)
   set_tests_properties(liggghts_${name} PROPERTIES
     ENVIRONMENT "${LIGGGHTS_TEST_ENV}" TIMEOUT 1500)
 endforeach()
+
+# One deck under valgrind memcheck (tools/sanitizer/valgrind_deck.py): the
+# chain of five grains, pulled fast, so that a bridge ruptures, its liquid is
+# handed to the other bridges and to a film, and a new bridge forms. Not in
+# the sanitizer build (valgrind cannot run ASan binaries); label valgrind,
+# run by tools/test.sh --sanitize (about 2-4 min).
+find_program(VALGRIND_EXECUTABLE valgrind)
+find_file(OPENMPI_VALGRIND_SUPP openmpi-valgrind.supp PATHS /usr/share/openmpi)
+if(VALGRIND_EXECUTABLE AND NOT LIQUID_SANITIZE)
+  add_test(NAME valgrind_chain_deck
+    COMMAND ${SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/sanitizer/valgrind_deck.py
+            --exe $<TARGET_FILE:liggghts-liquid>
+            --deck ${CMAKE_CURRENT_SOURCE_DIR}/decks/chain.in
+            --workdir ${CMAKE_CURRENT_BINARY_DIR}/valgrind_chain
+            --supp ${OPENMPI_VALGRIND_SUPP}
+            --var speed 1.0 --var nsteps 1500)
+  set_tests_properties(valgrind_chain_deck PROPERTIES LABELS valgrind TIMEOUT 1800
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()
