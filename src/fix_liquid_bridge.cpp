@@ -13,12 +13,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <set>
+#include <utility>
 
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix_contact_history.h"
+#include "fix_particledistribution_discrete.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -26,6 +31,8 @@
 #include "neighbor.h"
 #include "pair_gran.h"
 #include "update.h"
+
+#include "private_access.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -42,8 +49,41 @@ constexpr double kMinWeightDistance = 1e-6;
 
 enum VectorEntry {
   TOTAL_LIQUID = 0, BRIDGE_LIQUID, FILM_LIQUID, BRIDGE_COUNT, RUPTURES, FORMATIONS,
-  RELATIVE_CHANGE, SUCTION_PRESSURE, VECTOR_SIZE
+  BALANCE, SUCTION_PRESSURE, ADDED, REMOVED, LOST_BRIDGES, VECTOR_SIZE
 };
+// Column names of `file` (doc/fix_liquid_bridge.md, "Output"), in vector order.
+const char* const kColumnNames[VECTOR_SIZE] = {
+  "total_liquid", "bridge_liquid", "film_liquid", "bridges", "ruptures", "formations",
+  "balance", "suction_pressure", "added", "removed", "lost_bridges"};
+
+// Film of a grain created after the start, until set at the next rebuild
+// (its radius and group are final only then, e.g. after create_atoms; set).
+constexpr double kPendingFilm = -1.0;
+double film_value(double film) { return film > 0.0 ? film : 0.0; }
+
+// Global state written to restart files and handed to a replacing fix.
+// Version 2 starts with a negative marker; version 1 files (6 values, no
+// marker) start with the 0/1 `initialized` flag.
+constexpr double kStateVersion2 = -2.0;
+constexpr int kStateSize = 12;
+
+// What a replaced or removed fix liquid/bridge leaves for its successor:
+// LIGGGHTS deletes the old instance before it constructs the new one
+// (Modify::add_fix), so the state waits here in between.
+struct ReplacedState {
+  LAMMPS* lmp;
+  std::vector<double> global;
+  bool before_valid;
+  double before_total, before_grains;
+  bigint last_written_step;
+  std::string file_path;
+  std::vector<int> tags, history_tags;
+  std::vector<double> films;
+};
+std::vector<ReplacedState>& replaced_states() {
+  static std::vector<ReplacedState> states;
+  return states;
+}
 
 // One entry of the pair's neighbour list, with its geometry.
 struct Contact {
@@ -134,7 +174,7 @@ double parse_positive(Error* error, const char* keyword, const char* value) {
 
 FixLiquidBridge::FixLiquidBridge(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
   if (!atom->radius_flag || !atom->tag_enable)
-    error->all(FLERR, "fix liquid/bridge requires atom_style granular (radii and atom IDs)");
+    fail_all("requires atom_style granular (radii and atom IDs)");
   parse_arguments(narg, arg);
 
   vector_flag = 1;
@@ -144,17 +184,200 @@ FixLiquidBridge::FixLiquidBridge(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, n
   restart_global = 1;
   restart_peratom = 1;
   comm_forward = kEventStride;
+  create_attribute = 1;  // set_arrays() for grains created later
 
   grow_arrays(atom->nmax);
   atom->add_callback(0);
   atom->add_callback(1);
-  for (int i = 0; i < atom->nlocal; ++i) film_[i] = 0.0;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    film_[i] = 0.0;
+    history_tag_[i] = atom->tag[i];
+  }
+  const bool appending = (adopt_state_of_replaced_fix(), !file_path_.empty() &&
+                          file_path_ == adopted_file_path_);
+  if (file_every_ > 0) open_file(appending);
 }
 
 FixLiquidBridge::~FixLiquidBridge() {
   atom->delete_callback(id, 0);
   atom->delete_callback(id, 1);
   memory->destroy(film_);
+  memory->destroy(history_tag_);
+  if (file_) fclose(file_);
+}
+
+void FixLiquidBridge::fail_all(const char* message) {
+  error->fix_error(FLERR, this, message);
+  exit(1);  // not reached
+}
+
+// For a condition only some processors see (LIGGGHTS' error->one), worded
+// as error->fix_error words it.
+void FixLiquidBridge::fail_one(const char* message) {
+  char msg[640];
+  snprintf(msg, sizeof msg, "Fix %s (id %s): %s", style, id, message);
+  error->one(FLERR, msg);
+  exit(1);  // not reached
+}
+
+/* ------------------- a fix replacing this one -------------------------- */
+
+// Redefining the fix with the same ID (to change mu between runs, say):
+// LIGGGHTS calls pre_delete(true) on the old instance, deletes it and then
+// constructs the new one. The liquid state is the simulation's, not the
+// instance's: hand it over. The same after `unfix` followed by a new fix
+// liquid/bridge with no change to the atoms in between.
+void FixLiquidBridge::pre_delete(bool unfixflag) {
+  if (!unfixflag) return;  // LIGGGHTS is shutting down or clearing
+  auto& states = replaced_states();
+  states.erase(std::remove_if(states.begin(), states.end(),
+                              [&](const ReplacedState& st) { return st.lmp == lmp; }),
+               states.end());
+  ReplacedState st;
+  st.lmp = lmp;
+  st.global = global_state();
+  st.before_valid = before_valid_;
+  st.before_total = before_total_;
+  st.before_grains = before_grains_;
+  st.last_written_step = last_written_step_;
+  st.file_path = file_path_;
+  const int nlocal = atom->nlocal;
+  st.tags.assign(atom->tag, atom->tag + nlocal);
+  st.history_tags.assign(history_tag_, history_tag_ + nlocal);
+  st.films.assign(film_, film_ + nlocal);
+  states.push_back(std::move(st));
+}
+
+void FixLiquidBridge::forget_replaced_states(LAMMPS* lmp) {
+  auto& states = replaced_states();
+  states.erase(std::remove_if(states.begin(), states.end(),
+                              [&](const ReplacedState& st) { return st.lmp == lmp; }),
+               states.end());
+}
+
+void FixLiquidBridge::adopt_state_of_replaced_fix() {
+  auto& states = replaced_states();
+  auto it = std::find_if(states.begin(), states.end(),
+                         [&](const ReplacedState& st) { return st.lmp == lmp; });
+  int found_local = it != states.end(), found = 0;
+  MPI_Allreduce(&found_local, &found, 1, MPI_INT, MPI_MAX, world);
+  if (!found) return;
+  const int nlocal = atom->nlocal;
+  int same_local = found_local && static_cast<int>(it->tags.size()) == nlocal &&
+                   std::equal(it->tags.begin(), it->tags.end(), atom->tag);
+  int same = 0;
+  MPI_Allreduce(&same_local, &same, 1, MPI_INT, MPI_MIN, world);
+  if (!same) {
+    if (found_local) states.erase(it);
+    fail_all("the atoms changed between `unfix` of the previous fix liquid/bridge and this "
+             "one, so its liquid cannot be handed over; define the new fix right after unfix, "
+             "or replace the fix in one step with a fix command of the same ID");
+  }
+  set_global_state(it->global.data(), static_cast<int>(it->global.size()));
+  before_valid_ = it->before_valid;
+  before_total_ = it->before_total;
+  before_grains_ = it->before_grains;
+  last_written_step_ = it->last_written_step;
+  adopted_file_path_ = it->file_path;
+  for (int i = 0; i < nlocal; ++i) {
+    film_[i] = it->films[i];
+    history_tag_[i] = it->history_tags[i];
+  }
+  states.erase(it);
+  if (comm->me == 0) {
+    char msg[256];
+    snprintf(msg, sizeof msg,
+             "fix liquid/bridge (id %s): keeps the liquid of the fix it replaces "
+             "(bridges, films and counters); new settings apply from the next run\n", id);
+    if (screen) fputs(msg, screen);
+    if (logfile) fputs(msg, logfile);
+  }
+  warn_if_setup_changed();
+}
+
+// liquid_content / initial_volume only set up the liquid at the first run.
+void FixLiquidBridge::warn_if_setup_changed() {
+  if (!initialized_ || comm->me != 0) return;
+  const bool content_changed = liquid_content_ > 0.0 && setup_content_ > 0.0 &&
+                               liquid_content_ != setup_content_;
+  const bool volume_changed = initial_volume_ > 0.0 && setup_volume_ > 0.0 &&
+                              initial_volume_ != setup_volume_;
+  const bool kind_changed = (liquid_content_ > 0.0 && setup_volume_ > 0.0) ||
+                            (initial_volume_ > 0.0 && setup_content_ > 0.0);
+  if (!(content_changed || volume_changed || kind_changed)) return;
+  char msg[512];
+  snprintf(msg, sizeof msg,
+           "Fix liquid/bridge (id %s): the liquid was set up with %s %g; it is kept as it is "
+           "(liquid_content and initial_volume only set up the first run; inserted grains "
+           "bring liquid with insert_film or insert_liquid_content)",
+           id, setup_content_ > 0.0 ? "liquid_content" : "initial_volume",
+           setup_content_ > 0.0 ? setup_content_ : setup_volume_);
+  error->warning(FLERR, msg);
+}
+
+std::vector<double> FixLiquidBridge::global_state() const {
+  return {kStateVersion2, initialized_ ? 1.0 : 0.0, initial_total_, ruptures_, formations_,
+          suction_pressure_, formation_volume_, added_, removed_, lost_bridges_,
+          setup_content_, setup_volume_};
+}
+
+void FixLiquidBridge::set_global_state(const double* state, int n) {
+  if (n >= kStateSize && state[0] == kStateVersion2) {
+    initialized_ = state[1] > 0.5;
+    initial_total_ = state[2];
+    ruptures_ = state[3];
+    formations_ = state[4];
+    suction_pressure_ = state[5];
+    if (formation_volume_ <= 0.0) formation_volume_ = state[6];
+    added_ = state[7];
+    removed_ = state[8];
+    lost_bridges_ = state[9];
+    setup_content_ = state[10];
+    setup_volume_ = state[11];
+  } else {  // version 1: initialized, initial total, ruptures, formations, P, Vf
+    initialized_ = state[0] > 0.5;
+    initial_total_ = state[1];
+    ruptures_ = state[2];
+    formations_ = state[3];
+    suction_pressure_ = state[4];
+    if (formation_volume_ <= 0.0) formation_volume_ = state[5];
+  }
+}
+
+/* ------------------------- output file --------------------------------- */
+
+// `file PATH N`: rank 0 writes the vector every N steps, one row per step,
+// after a header line naming the columns (doc/fix_liquid_bridge.md).
+void FixLiquidBridge::open_file(bool append) {
+  int ok = 1;
+  if (comm->me == 0) {
+    file_ = fopen(file_path_.c_str(), append ? "a" : "w");
+    ok = file_ != nullptr;
+    if (file_ && !append) {
+      fputs("# step time", file_);
+      for (int k = 0; k < VECTOR_SIZE; ++k) fprintf(file_, " %s", kColumnNames[k]);
+      fputc('\n', file_);
+      fflush(file_);
+    }
+  }
+  MPI_Bcast(&ok, 1, MPI_INT, 0, world);
+  if (!ok) {
+    char msg[512];
+    snprintf(msg, sizeof msg, "cannot open file '%s' for writing", file_path_.c_str());
+    fail_all(msg);
+  }
+}
+
+void FixLiquidBridge::write_file_row() {
+  if (update->ntimestep == last_written_step_) return;
+  last_written_step_ = update->ntimestep;
+  double values[VECTOR_SIZE];
+  vector_values(values);
+  if (comm->me != 0 || !file_) return;
+  fprintf(file_, BIGINT_FORMAT " %.10g", update->ntimestep, update->get_cur_time());
+  for (int k = 0; k < VECTOR_SIZE; ++k) fprintf(file_, " %.15e", values[k]);
+  fputc('\n', file_);
+  fflush(file_);
 }
 
 void FixLiquidBridge::parse_arguments(int narg, char** arg) {
@@ -193,6 +416,24 @@ void FixLiquidBridge::parse_arguments(int narg, char** arg) {
       suction_every_ = static_cast<int>(parse_positive(error, key, value));
       if (suction_every_ < 1 || std::to_string(suction_every_) != value)
         error->all(FLERR, "fix liquid/bridge: every needs a whole number >= 1");
+    } else if (strcmp(key, "insert_film") == 0) {
+      insert_film_ = parse_positive(error, key, value);
+    } else if (strcmp(key, "insert_liquid_content") == 0) {
+      insert_content_ = parse_positive(error, key, value);
+      if (insert_content_ >= 1.0)
+        fail_all("insert_liquid_content is a fraction of the grain's volume and must be < 1");
+    } else if (strcmp(key, "file") == 0) {
+      if (iarg + 2 >= narg) fail_all("file needs a path and a number of steps: file PATH N");
+      file_path_ = value;
+      char* end = nullptr;
+      const long every = strtol(arg[iarg + 2], &end, 10);
+      if (end == arg[iarg + 2] || *end != '\0' || every < 1 || every > 1000000000L) {
+        snprintf(msg, sizeof msg, "file needs a whole number of steps >= 1, got '%s'",
+                 arg[iarg + 2]);
+        fail_all(msg);
+      }
+      file_every_ = static_cast<int>(every);
+      ++iarg;  // three words
     } else if (strcmp(key, "walls") == 0) {
       if (strcmp(value, "hydrophobic") != 0)
         error->all(FLERR, "fix liquid/bridge: walls can only be 'hydrophobic' (no wall "
@@ -200,18 +441,21 @@ void FixLiquidBridge::parse_arguments(int narg, char** arg) {
     } else {
       snprintf(msg, sizeof msg,
                "fix liquid/bridge: unknown keyword '%s' (known: model, initial_volume, "
-               "liquid_content, formation_volume, max_bridge_volume, mu, every, walls)", key);
+               "liquid_content, formation_volume, max_bridge_volume, mu, every, walls, "
+               "insert_film, insert_liquid_content, file)", key);
       error->all(FLERR, msg);
     }
   }
   if ((initial_volume_ > 0.0) == (liquid_content_ > 0.0))
     error->all(FLERR, "fix liquid/bridge: give exactly one of initial_volume or liquid_content");
+  if (insert_film_ > 0.0 && insert_content_ > 0.0)
+    fail_all("give at most one of insert_film or insert_liquid_content");
   if (liquid_content_ >= 1.0)
     error->all(FLERR, "fix liquid/bridge: liquid_content is a fraction of the solid volume "
                       "and must be < 1 (pendular regime: about 0.001 to 0.05)");
 }
 
-int FixLiquidBridge::setmask() { return POST_FORCE; }
+int FixLiquidBridge::setmask() { return POST_FORCE | PRE_EXCHANGE; }
 
 /* ---------------------------------------------------------------------- */
 
@@ -249,48 +493,61 @@ double FixLiquidBridge::grain_solid_volume_sum(double& ngrains) {
 double FixLiquidBridge::required_contact_distance_factor() {
   double ngrains = 0.0;
   const double solid = grain_solid_volume_sum(ngrains);
-  double rmin_local = 1e300, rmin = 0.0;
+  double r_local[2] = {1e300, -1e300}, r[2];  // smallest radius, minus the largest
   for (int i = 0; i < atom->nlocal; ++i)
-    if (atom->mask[i] & groupbit) rmin_local = std::min(rmin_local, atom->radius[i]);
-  MPI_Allreduce(&rmin_local, &rmin, 1, MPI_DOUBLE, MPI_MIN, world);
+    if (atom->mask[i] & groupbit) {
+      r_local[0] = std::min(r_local[0], atom->radius[i]);
+      r_local[1] = std::max(r_local[1], -atom->radius[i]);
+    }
+  MPI_Allreduce(r_local, r, 2, MPI_DOUBLE, MPI_MIN, world);
+  double rmin = r[0], rmax = -r[1];
+  // Grains inserted later (fix insert/*) come from particle distributions.
+  for (int k = 0; k < modify->nfix; ++k)
+    if (modify->fix[k] && strcmp(modify->fix[k]->style, "particledistribution/discrete") == 0) {
+      auto* pd = static_cast<FixParticledistributionDiscrete*>(modify->fix[k]);
+      rmin = std::min(rmin, pd->min_rad());
+      rmax = std::max(rmax, pd->max_rad());
+    }
+  if (!(rmax > 0.0) || !(rmin > 0.0)) return 1.0;  // no grain yet, none announced
   if (max_bridge_volume_ <= 0.0) {
     // Default (documented): 8 initial bridges, or for liquid_content 8 times
-    // the liquid per grain (at least 16 initial bridges at coordination 4).
+    // the liquid per grain (at least 16 initial bridges at coordination 4),
+    // and at least 8 times the film an inserted grain brings.
     if (initial_volume_ > 0.0) max_bridge_volume_ = 8.0 * initial_volume_;
     else if (ngrains > 0.0) max_bridge_volume_ = 8.0 * liquid_content_ * solid / ngrains;
+    const double inserted = insert_film_ > 0.0 ? insert_film_
+                                               : insert_content_ * 4.0 / 3.0 * M_PI * rmax * rmax * rmax;
+    max_bridge_volume_ = std::max(max_bridge_volume_, 8.0 * inserted);
   }
-  if (ngrains == 0.0 || max_bridge_volume_ <= 0.0) return 1.0;  // no grains yet
+  if (max_bridge_volume_ <= 0.0) return 1.0;
   double theta_max = 0.0;
   for (int t = 1; t <= atom->ntypes; ++t)
     for (int u = 1; u <= atom->ntypes; ++u)
       theta_max = std::max(theta_max, contact_->contact_angle(t, u));
   // Largest s_c among pairs of the smallest grains (s_c grows with R for
   // Willett's law, so use the largest radius there).
-  double rmax_local = 0.0, rmax = 0.0;
-  for (int i = 0; i < atom->nlocal; ++i)
-    if (atom->mask[i] & groupbit) rmax_local = std::max(rmax_local, atom->radius[i]);
-  MPI_Allreduce(&rmax_local, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
   rmin_ = rmin;
   rmax_ = rmax;
   const capillary::BridgeParams p{rmax, rmax, theta_max, contact_->surface_tension()};
   const double s_c = capillary::rupture_distance(contact_->rupture_law(), p, max_bridge_volume_);
-  covered_gap_factor_ = 1.05 * s_c / (2.0 * rmin);
+  // LIGGGHTS keeps a pair's history at a neighbour-list rebuild only while
+  // its gap is inside the reach, and a bridge may have stretched by up to a
+  // skin since this fix last looked at it: keep a margin of one skin.
+  covered_gap_factor_ = (1.05 * s_c + neighbor->skin) / (2.0 * rmin);
   return 1.0 + covered_gap_factor_;
 }
 
 void FixLiquidBridge::init() {
-  if (!contact_)
-    error->all(FLERR, "fix liquid/bridge requires pair_style gran with cohesion liquid/bridge");
+  if (!contact_) fail_all("requires pair_style gran with cohesion liquid/bridge");
   pair_ = static_cast<PairGran*>(force->pair_match("gran", 0));
-  if (!pair_) error->all(FLERR, "fix liquid/bridge requires pair_style gran");
-  if (force->newton_pair)
-    error->all(FLERR, "fix liquid/bridge requires newton off (the granular default)");
+  if (!pair_) fail_all("requires pair_style gran");
+  if (force->newton_pair) fail_all("requires newton off (the granular default)");
   if (neighbor->contactDistanceFactor < 1.0 + covered_gap_factor_ * (1.0 - 1e-12))
-    error->all(FLERR, "fix liquid/bridge: neighbor contact_distance_factor too small for "
-                      "max_bridge_volume (internal: cohesion model did not register it)");
+    fail_all("neighbor contact_distance_factor too small for max_bridge_volume (internal: "
+             "cohesion model did not register it)");
   contact_->prepare_tables(rmin_, rmax_);
   if (model_ == Model::Suction && contact_->force_law() == capillary::ForceLaw::Off && comm->me == 0)
-    error->warning(FLERR, "fix liquid/bridge: model suction with capillary_force off");
+    error->warning(FLERR, "Fix liquid/bridge: model suction with capillary_force off");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -408,9 +665,203 @@ void FixLiquidBridge::unpack_comm(int n, int first, double* buf) {
 
 void FixLiquidBridge::setup(int) {
   if (!initialized_) initialise_bridges();
+  else reconcile_after_rebuild();
+  rebuild_pending_ = false;
+  for (int i = 0; i < atom->nlocal; ++i) history_tag_[i] = atom->tag[i];
   check_bridges_in_reach();
   if (model_ == Model::Suction) suction_step(true);
   else if (mu_ > 0.0) check_film_flow_stability();
+  if (file_every_ > 0 && update->ntimestep % file_every_ == 0) write_file_row();
+}
+
+void FixLiquidBridge::post_run() {
+  if (!initialized_ || !pair_) return;
+  measure_before_rebuild();  // grains may be deleted before the next run
+  for (int i = 0; i < atom->nlocal; ++i) history_tag_[i] = atom->tag[i];
+}
+
+// Every rebuild step, before LIGGGHTS' exchange (which drops the grains that
+// left the box) and its new neighbour list: the liquid and the grains now.
+void FixLiquidBridge::pre_exchange() {
+  if (!initialized_ || !pair_) return;
+  measure_before_rebuild();
+  rebuild_pending_ = true;
+}
+
+void FixLiquidBridge::measure_before_rebuild() {
+  double local[2] = {0.0, 0.0}, global[2];
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (film_[i] == kPendingFilm) continue;  // created since: not yet in the balance
+    local[0] += film_[i];
+    local[1] += 1.0;
+  }
+  for_each_contact([&](Contact& c) {
+    if (*c.volume > 0.0) local[0] += *c.volume * c.ends();
+  });
+  MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, world);
+  before_total_ = global[0];
+  before_grains_ = global[1];
+  before_valid_ = true;
+}
+
+/* --------------- grains deleted, lost, created; rebuilds --------------- */
+
+// Before the setup's neighbour build: `delete_atoms` (compress yes, the
+// default) gives the grains new IDs 1..N, while the contact history still
+// names each bridge's partner by its old ID, so the next neighbour build
+// would attach bridges to the wrong pairs or drop them. Every grain carries
+// its old ID (history_tag_); rename the partners. A partner that was deleted
+// leaves its bridge's half on this grain as film (its own half, and its
+// film, are accounted as removed in reconcile_after_rebuild()).
+void FixLiquidBridge::setup_pre_exchange() {
+  if (!initialized_ || !pair_) return;
+  remap_history_partners();
+}
+
+void FixLiquidBridge::remap_history_partners() {
+  FixContactHistory* history = pair_->get_fix_history();
+  if (!history) return;
+  const int nlocal = atom->nlocal;
+  int* tag = atom->tag;
+  int changed_local = 0, changed = 0;
+  for (int i = 0; i < nlocal; ++i)
+    if (history_tag_[i] > 0 && history_tag_[i] != tag[i]) changed_local = 1;
+  MPI_Allreduce(&changed_local, &changed, 1, MPI_INT, MPI_MAX, world);
+  if (!changed) return;
+
+  // (old ID, new ID) of every grain, on every processor (setup only).
+  std::vector<int> mine;
+  mine.reserve(2 * nlocal);
+  for (int i = 0; i < nlocal; ++i)
+    if (history_tag_[i] > 0) {
+      mine.push_back(history_tag_[i]);
+      mine.push_back(tag[i]);
+    }
+  int nmine = static_cast<int>(mine.size());
+  std::vector<int> counts(comm->nprocs), offsets(comm->nprocs, 0);
+  MPI_Allgather(&nmine, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int p = 1; p < comm->nprocs; ++p) offsets[p] = offsets[p - 1] + counts[p - 1];
+  std::vector<int> all(offsets.back() + counts.back());
+  MPI_Allgatherv(mine.data(), nmine, MPI_INT, all.data(), counts.data(), offsets.data(), MPI_INT,
+                 world);
+  std::vector<std::pair<int, int>> renamed;
+  renamed.reserve(all.size() / 2);
+  for (size_t k = 0; k + 1 < all.size(); k += 2) renamed.emplace_back(all[k], all[k + 1]);
+  std::sort(renamed.begin(), renamed.end());
+
+  int** partners = liquid::detail::history_partners(history);
+  const int dnum = history->get_dnum();
+  for (int i = 0; i < nlocal; ++i)
+    for (int k = 0; k < history->n_partner(i); ++k) {
+      int& partner = partners[i][k];
+      auto it = std::lower_bound(renamed.begin(), renamed.end(), std::make_pair(partner, 0));
+      if (it != renamed.end() && it->first == partner) {
+        partner = it->second;
+        continue;
+      }
+      double* values = history->contacthistory(i, k);
+      if (values[volume_offset_] > 0.0) film_[i] += 0.5 * values[volume_offset_];
+      for (int d = 0; d < dnum; ++d) values[d] = 0.0;
+      partner = 0;  // no grain has ID 0: the entry is dropped
+    }
+  for (int i = 0; i < nlocal; ++i) history_tag_[i] = tag[i];
+}
+
+// After every neighbour-list rebuild (and at setup): LIGGGHTS has moved the
+// grains between processors, dropped those that left the simulation, and
+// rebuilt each pair's history from the per-grain copy it keeps (FixContact
+// History's partner arrays, which still hold each grain's bridges from
+// before). Accounts for what changed:
+// - grains gone (left the box, deleted): their films and half of each of
+//   their bridges are removed (measured: the liquid before the rebuild minus
+//   what the remaining grains carried through it);
+// - a bridge whose history LIGGGHTS dropped (gap beyond the reach at the
+//   rebuild, or its partner gone): each remaining grain keeps its half as
+//   film; with both grains still present it counts as a lost bridge;
+// - grains created since (fix insert/*, create_atoms): their films are set
+//   and accounted as added.
+void FixLiquidBridge::reconcile_after_rebuild() {
+  FixContactHistory* history = pair_->get_fix_history();
+  const int nlocal = atom->nlocal;
+  std::vector<double> partner_count(nlocal, 0.0), list_count(nlocal, 0.0);
+  // sums: liquid carried, grains, added, ends dropped, list liquid, partner liquid
+  double local[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, global[6];
+  for (int i = 0; i < nlocal; ++i) {
+    if (film_[i] == kPendingFilm) {
+      film_[i] = pending_film(i);
+      local[2] += film_[i];
+      continue;
+    }
+    local[0] += film_[i];
+    local[1] += 1.0;
+    if (!history) continue;
+    for (int k = 0; k < history->n_partner(i); ++k) {
+      const double V = history->contacthistory(i, k)[volume_offset_];
+      if (V <= 0.0) continue;
+      local[0] += 0.5 * V;
+      local[5] += 0.5 * V;
+      partner_count[i] += 1.0;
+    }
+  }
+  for_each_contact([&](Contact& c) {
+    if (*c.volume <= 0.0) return;
+    list_count[c.i] += 1.0;
+    if (c.j_owned) list_count[c.j] += 1.0;
+    local[4] += *c.volume * c.ends();
+  });
+  for (int i = 0; i < nlocal; ++i) local[3] += std::max(partner_count[i] - list_count[i], 0.0);
+  MPI_Allreduce(local, global, 6, MPI_DOUBLE, MPI_SUM, world);
+  added_ += global[2];
+  double dropped_liquid = 0.0;
+  if (history && global[3] > 0.0) {
+    // Rare: find the dropped entries, give their halves to the grains.
+    std::set<std::pair<int, int>> restored;  // (grain, partner ID)
+    int* tag = atom->tag;
+    for_each_contact([&](Contact& c) {
+      if (*c.volume <= 0.0) return;
+      restored.emplace(c.i, tag[c.j]);
+      if (c.j_owned) restored.emplace(c.j, tag[c.i]);
+    });
+    double counts_local[2] = {0.0, 0.0}, counts[2];  // lost bridges, dropped liquid
+    for (int i = 0; i < nlocal; ++i) {
+      if (partner_count[i] <= list_count[i]) continue;
+      for (int k = 0; k < history->n_partner(i); ++k) {
+        const double V = history->contacthistory(i, k)[volume_offset_];
+        const int partner = history->partner(i, k);
+        if (V <= 0.0 || restored.count({i, partner})) continue;
+        film_[i] += 0.5 * V;
+        counts_local[1] += 0.5 * V;
+        if (partner > 0 && atom->map(partner) >= 0) counts_local[0] += 0.5;
+      }
+    }
+    MPI_Allreduce(counts_local, counts, 2, MPI_DOUBLE, MPI_SUM, world);
+    lost_bridges_ += counts[0];
+    dropped_liquid = counts[1];
+  }
+  // What the rebuilt list holds must be what the grains carried minus what
+  // became film just now: anything else is liquid LIGGGHTS changed unseen.
+  const double carried = global[5], held = global[4];
+  const double scale = std::max(carried, initial_total_ + added_);
+  if (std::fabs(carried - dropped_liquid - held) > 1e-9 * scale) {
+    char msg[512];
+    snprintf(msg, sizeof msg,
+             "the contact history holds %.15g m^3 of bridge liquid after LIGGGHTS' neighbour "
+             "list rebuild, the grains carried %.15g m^3 into it (%.15g m^3 became film); "
+             "liquid would be lost (is a grain in contact with two periodic images of "
+             "another? the box must be wider than two neighbour reaches)",
+             held, carried, dropped_liquid);
+    fail_all(msg);
+  }
+  // Grains gone: only then is the difference more than round-off.
+  if (before_valid_ && global[1] < before_grains_) removed_ += before_total_ - global[0];
+  before_valid_ = false;
+}
+
+double FixLiquidBridge::pending_film(int i) const {
+  if (!(atom->mask[i] & groupbit)) return 0.0;
+  if (insert_content_ > 0.0)
+    return insert_content_ * 4.0 / 3.0 * M_PI * std::pow(atom->radius[i], 3);
+  return insert_film_;
 }
 
 // Before the run: every bridge must rupture inside the pair loop's reach
@@ -423,16 +874,16 @@ void FixLiquidBridge::check_bridges_in_reach() {
     if (*c.volume <= 0.0) return;
     const double s_c = contact_->rupture_distance(type[c.i], type[c.j], radius[c.i], radius[c.j],
                                                   *c.volume);
-    worst_local = std::max(worst_local, s_c / (radius[c.i] + radius[c.j]));
+    worst_local = std::max(worst_local, (s_c + neighbor->skin) / (radius[c.i] + radius[c.j]));
   });
   MPI_Allreduce(&worst_local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
   if (worst > neighbor->contactDistanceFactor - 1.0) {
     char msg[384];
     snprintf(msg, sizeof msg,
-             "fix liquid/bridge: bridges rupture at gaps up to %g (R_i+R_j), beyond the "
-             "neighbor list's reach %g (R_i+R_j); raise max_bridge_volume",
+             "bridges rupture at gaps up to %g (R_i+R_j) with the margin of one skin, beyond "
+             "the neighbor list's reach %g (R_i+R_j); raise max_bridge_volume",
              worst, neighbor->contactDistanceFactor - 1.0);
-    error->all(FLERR, msg);
+    fail_all(msg);
   }
 }
 
@@ -465,9 +916,9 @@ void FixLiquidBridge::check_film_flow_stability() {
   if (worst >= 1.0) {
     char msg[384];
     snprintf(msg, sizeof msg,
-             "fix liquid/bridge: film flow with mu = %g and timestep %g is unstable "
+             "film flow with mu = %g and timestep %g is unstable "
              "(mu*dt*n*|dP/dV| = %g >= 1); lower mu or the timestep", mu_, update->dt, worst);
-    error->all(FLERR, msg);
+    fail_all(msg);
   }
 }
 
@@ -475,14 +926,28 @@ void FixLiquidBridge::check_film_flow_stability() {
 // contact touching at the start gets V0; with liquid_content, V0 spreads the
 // liquid evenly over them (as film if there is no contact yet).
 void FixLiquidBridge::initialise_bridges() {
-  double local_count = 0.0, count = 0.0;
+  double local_count[2] = {0.0, 0.0}, counts[2];  // touching contacts, bridges already there
   for_each_contact([&](Contact& c) {
-    *c.volume = 0.0;
-    if (c.gap < 0.0) local_count += c.ends();
+    if (*c.volume > 0.0) local_count[1] += c.ends();
+    if (c.gap < 0.0) local_count[0] += c.ends();
   }, true);
-  MPI_Allreduce(&local_count, &count, 1, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(local_count, counts, 2, MPI_DOUBLE, MPI_SUM, world);
+  if (counts[1] > 0.0) {
+    char msg[512];
+    snprintf(msg, sizeof msg,
+             "the contact history already holds %.0f liquid bridges this fix did not set up "
+             "(a restart file written with another fix liquid/bridge ID?); define the fix "
+             "with the ID it had, so that it continues from their liquid", counts[1]);
+    fail_all(msg);
+  }
+  for_each_contact([&](Contact& c) { *c.volume = 0.0; }, true);
+  const double count = counts[0];
   double ngrains = 0.0;
   const double solid = grain_solid_volume_sum(ngrains);
+  if (ngrains == 0.0 && liquid_content_ > 0.0 && insert_film_ <= 0.0 && insert_content_ <= 0.0)
+    fail_all("liquid_content is a fraction of the grains' volume, but the group has no grain "
+             "at the first run; give grains inserted later their liquid with insert_film or "
+             "insert_liquid_content");
   const double total = initial_volume_ > 0.0 ? initial_volume_ * count : liquid_content_ * solid;
   const double v0 = count > 0.0 ? total / count : 0.0;
   for_each_contact([&](Contact& c) {
@@ -490,10 +955,12 @@ void FixLiquidBridge::initialise_bridges() {
   });
   const double film0 = (count > 0.0 || ngrains == 0.0) ? 0.0 : total / ngrains;
   for (int i = 0; i < atom->nlocal; ++i) film_[i] = (atom->mask[i] & groupbit) ? film0 : 0.0;
-  if (formation_volume_ <= 0.0)
-    formation_volume_ = 0.05 * (v0 > 0.0 ? v0 : (ngrains > 0.0 ? total / ngrains : 0.0));
+  if (formation_volume_ <= 0.0)  // with no grain yet: from what inserted grains bring
+    formation_volume_ = 0.05 * (v0 > 0.0 ? v0 : (ngrains > 0.0 ? total / ngrains : 2.0 * insert_film_));
   initial_total_ = total;
   initialized_ = true;
+  setup_content_ = liquid_content_;
+  setup_volume_ = initial_volume_;
   if (comm->me == 0) {
     char msg[256];
     snprintf(msg, sizeof msg,
@@ -505,8 +972,13 @@ void FixLiquidBridge::initialise_bridges() {
 }
 
 void FixLiquidBridge::post_force(int) {
+  if (rebuild_pending_) {
+    reconcile_after_rebuild();
+    rebuild_pending_ = false;
+  }
   if (model_ == Model::Migration) migration_step();
   else suction_step(update->ntimestep % suction_every_ == 0);
+  if (file_every_ > 0 && update->ntimestep % file_every_ == 0) write_file_row();
 }
 
 // One step of M2. The first pass finds ruptures and new contacts and sums
@@ -554,7 +1026,7 @@ void FixLiquidBridge::find_ruptures_and_contacts(double counts[2]) {
     ev[1 + 4 * k + 3] = half_volume;
     ev[0] = k + 1;
   };
-  const double reach = neighbor->contactDistanceFactor - 1.0;
+  const double reach = neighbor->contactDistanceFactor - 1.0, skin = neighbor->skin;
   for_each_contact([&](Contact& c) {
     const double V = *c.volume;
     if (V <= 0.0) {
@@ -568,13 +1040,7 @@ void FixLiquidBridge::find_ruptures_and_contacts(double counts[2]) {
     if (c.gap > 0.0) {  // only a separated bridge can rupture
       const double Ri = radius[c.i], Rj = radius[c.j];
       const double s_c = contact_->rupture_distance(type[c.i], type[c.j], Ri, Rj, V);
-      if (s_c > reach * (Ri + Rj)) {
-        char msg[384];
-        snprintf(msg, sizeof msg,
-                 "fix liquid/bridge: a bridge grew to %g m^3, whose rupture distance %g m is "
-                 "beyond the pair loop's reach; raise max_bridge_volume", V, s_c);
-        error->one(FLERR, msg);
-      }
+      if (s_c + skin > reach * (Ri + Rj)) report_out_of_reach(V, s_c);
       if (c.gap >= s_c) {
         const double toward_j[3] = {-c.n[0], -c.n[1], -c.n[2]};
         record_event(c.i, toward_j, 0.5 * V);
@@ -747,11 +1213,14 @@ void FixLiquidBridge::suction_step(bool solve) {
     // Between solves: a bridge stretched past s_c gives V/2 to each grain
     // as film, collected into the bridges at the next solve.
     double local_ruptures = 0.0;
+    const double reach = neighbor->contactDistanceFactor - 1.0, skin = neighbor->skin;
     for_each_contact([&](Contact& c) {
       const double V = *c.volume;
       if (V <= 0.0) return;
-      if (c.gap < contact_->rupture_distance(type[c.i], type[c.j], radius[c.i], radius[c.j], V))
-        return;
+      const double s_c =
+          contact_->rupture_distance(type[c.i], type[c.j], radius[c.i], radius[c.j], V);
+      if (s_c + skin > reach * (radius[c.i] + radius[c.j])) report_out_of_reach(V, s_c);
+      if (c.gap < s_c) return;
       film_[c.i] += 0.5 * V;
       if (c.j_owned) film_[c.j] += 0.5 * V;
       local_ruptures += c.ends();
@@ -764,11 +1233,22 @@ void FixLiquidBridge::suction_step(bool solve) {
   }
   double in_bridges, in_films, nbridges;
   const double total = totals(in_bridges, in_films, nbridges);
+  // M1 holds all liquid in one balance: check it before redistributing.
+  const double expected = initial_total_ + added_ - removed_;
+  if (std::fabs(total - expected) > 1e-9 * std::max(balance_reference(), total)) {
+    char msg[512];
+    snprintf(msg, sizeof msg,
+             "model suction finds %.15g m^3 of liquid where the balance expects %.15g m^3 "
+             "(initial + added - removed): liquid was lost unaccounted; please report this",
+             total, expected);
+    fail_all(msg);
+  }
   const double P = solve_suction_pressure(total);
   if (P == 0.0) return;  // no bridge can hold liquid now: keep it as film
   suction_pressure_ = P;
   // Every candidate contact takes V(P, s); the rest of the liquid waits as film.
   double local[3] = {0.0, 0.0, 0.0}, global[3];  // sum, formed, ruptured
+  const double reach = neighbor->contactDistanceFactor - 1.0, skin = neighbor->skin;
   for_each_contact([&](Contact& c) {
     const double before = *c.volume;
     const bool candidate = before > 0.0 || c.gap < 0.0;
@@ -776,6 +1256,11 @@ void FixLiquidBridge::suction_step(bool solve) {
                                                               radius[c.j], P, c.gap)
                                : 0.0;
     *c.volume = V;
+    if (V > 0.0) {  // in reach until the next solve (with a skin's margin)
+      const double s_c =
+          contact_->rupture_distance(type[c.i], type[c.j], radius[c.i], radius[c.j], V);
+      if (s_c + skin > reach * (radius[c.i] + radius[c.j])) report_out_of_reach(V, s_c);
+    }
     local[0] += V * c.ends();
     if (V > 0.0 && before <= 0.0) local[1] += c.ends();
     if (V <= 0.0 && before > 0.0) local[2] += c.ends();
@@ -840,7 +1325,7 @@ double FixLiquidBridge::totals(double& in_bridges, double& in_films, double& nbr
     local[0] += *c.volume * c.ends();
     local[2] += c.ends();
   });
-  for (int i = 0; i < atom->nlocal; ++i) local[1] += film_[i];
+  for (int i = 0; i < atom->nlocal; ++i) local[1] += film_value(film_[i]);
   MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_SUM, world);
   in_bridges = global[0];
   in_films = global[1];
@@ -848,26 +1333,48 @@ double FixLiquidBridge::totals(double& in_bridges, double& in_films, double& nbr
   return in_bridges + in_films;
 }
 
+// The balance's scale: the initial liquid, or if the simulation started dry
+// the liquid added since.
+double FixLiquidBridge::balance_reference() const {
+  return initial_total_ > 0.0 ? initial_total_ : added_;
+}
+
+void FixLiquidBridge::vector_values(double* values) {
+  double in_bridges = 0.0, in_films = 0.0, nbridges = 0.0, total = 0.0;
+  if (pair_) total = totals(in_bridges, in_films, nbridges);
+  const double reference = balance_reference();
+  values[TOTAL_LIQUID] = total;
+  values[BRIDGE_LIQUID] = in_bridges;
+  values[FILM_LIQUID] = in_films;
+  values[BRIDGE_COUNT] = nbridges;
+  values[RUPTURES] = ruptures_;
+  values[FORMATIONS] = formations_;
+  // (total - initial - added + removed) / initial: 0 up to round-off.
+  values[BALANCE] =
+      reference > 0.0 ? (total - initial_total_ - added_ + removed_) / reference : 0.0;
+  values[SUCTION_PRESSURE] = suction_pressure_;
+  values[ADDED] = added_;
+  values[REMOVED] = removed_;
+  values[LOST_BRIDGES] = lost_bridges_;
+}
+
 double FixLiquidBridge::compute_vector(int n) {
-  if (!pair_) return 0.0;
-  double in_bridges, in_films, nbridges;
-  const double total = totals(in_bridges, in_films, nbridges);
-  switch (n) {
-    case TOTAL_LIQUID: return total;
-    case BRIDGE_LIQUID: return in_bridges;
-    case FILM_LIQUID: return in_films;
-    case BRIDGE_COUNT: return nbridges;
+  switch (n) {  // the counters need no pass over the bridges
     case RUPTURES: return ruptures_;
     case FORMATIONS: return formations_;
-    case RELATIVE_CHANGE: return initial_total_ > 0.0 ? (total - initial_total_) / initial_total_ : 0.0;
     case SUCTION_PRESSURE: return suction_pressure_;
+    case ADDED: return added_;
+    case REMOVED: return removed_;
+    case LOST_BRIDGES: return lost_bridges_;
   }
-  return 0.0;
+  double values[VECTOR_SIZE];
+  vector_values(values);
+  return n >= 0 && n < VECTOR_SIZE ? values[n] : 0.0;
 }
 
 void FixLiquidBridge::liquid_per_atom(std::vector<double>& liquid) {
   liquid.assign(atom->nlocal, 0.0);
-  for (int i = 0; i < atom->nlocal; ++i) liquid[i] = film_[i];
+  for (int i = 0; i < atom->nlocal; ++i) liquid[i] = film_value(film_[i]);
   if (!pair_) return;
   for_each_contact([&](Contact& c) {
     if (*c.volume <= 0.0) return;
@@ -903,25 +1410,38 @@ void FixLiquidBridge::bridge_rows(std::vector<BridgeRow>& rows) {
 /* ------------------------- per-atom film ------------------------------- */
 
 double FixLiquidBridge::memory_usage() {
-  return atom->nmax * sizeof(double) +
+  return atom->nmax * (sizeof(double) + sizeof(int)) +
          (events_.capacity() + weight_sums_.capacity() + formation_.capacity() +
           pressure_sums_.capacity()) * sizeof(double);
 }
 
-void FixLiquidBridge::grow_arrays(int nmax) { memory->grow(film_, nmax, "liquid/bridge:film"); }
+void FixLiquidBridge::grow_arrays(int nmax) {
+  memory->grow(film_, nmax, "liquid/bridge:film");
+  memory->grow(history_tag_, nmax, "liquid/bridge:history_tag");
+}
 
-void FixLiquidBridge::copy_arrays(int i, int j, int) { film_[j] = film_[i]; }
+void FixLiquidBridge::copy_arrays(int i, int j, int) {
+  film_[j] = film_[i];
+  history_tag_[j] = history_tag_[i];
+}
 
-void FixLiquidBridge::set_arrays(int i) { film_[i] = 0.0; }
+// A grain created after the start (fix insert/*, create_atoms): its film is
+// set at the next rebuild, when its radius and group are final.
+void FixLiquidBridge::set_arrays(int i) {
+  film_[i] = initialized_ ? kPendingFilm : 0.0;
+  history_tag_[i] = 0;  // in no contact history yet
+}
 
 int FixLiquidBridge::pack_exchange(int i, double* buf) {
   buf[0] = film_[i];
-  return 1;
+  buf[1] = history_tag_[i];
+  return 2;
 }
 
 int FixLiquidBridge::unpack_exchange(int nlocal, double* buf) {
   film_[nlocal] = buf[0];
-  return 1;
+  history_tag_[nlocal] = static_cast<int>(buf[1]);
+  return 2;
 }
 
 int FixLiquidBridge::pack_restart(int i, double* buf) {
@@ -942,21 +1462,28 @@ int FixLiquidBridge::size_restart(int) { return 2; }
 int FixLiquidBridge::maxsize_restart() { return 2; }
 
 void FixLiquidBridge::write_restart(FILE* fp) {
-  const double state[6] = {initialized_ ? 1.0 : 0.0, initial_total_, ruptures_, formations_,
-                           suction_pressure_, formation_volume_};
+  const std::vector<double> state = global_state();
   if (comm->me == 0) {
-    const int size = sizeof(state);
+    const int size = static_cast<int>(state.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(state, sizeof(double), 6, fp);
+    fwrite(state.data(), sizeof(double), state.size(), fp);
   }
 }
 
+// LIGGGHTS hands over the bytes only: a version-2 state starts with its
+// marker, a version-1 state (6 values) with the 0/1 `initialized` flag.
 void FixLiquidBridge::restart(char* buf) {
   const double* state = reinterpret_cast<double*>(buf);
-  initialized_ = state[0] > 0.5;
-  initial_total_ = state[1];
-  ruptures_ = state[2];
-  formations_ = state[3];
-  suction_pressure_ = state[4];
-  if (formation_volume_ <= 0.0) formation_volume_ = state[5];
+  set_global_state(state, state[0] == kStateVersion2 ? kStateSize : 6);
+  before_valid_ = false;
+  warn_if_setup_changed();
+}
+
+void FixLiquidBridge::report_out_of_reach(double volume, double rupture_distance) {
+  char msg[384];
+  snprintf(msg, sizeof msg,
+           "a bridge grew to %g m^3, whose rupture distance %g m plus a margin of one skin "
+           "(%g m) is beyond the pair loop's reach; raise max_bridge_volume",
+           volume, rupture_distance, neighbor->skin);
+  fail_one(msg);
 }

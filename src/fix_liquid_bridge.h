@@ -14,6 +14,8 @@
 #ifndef LMP_FIX_LIQUID_BRIDGE_H
 #define LMP_FIX_LIQUID_BRIDGE_H
 
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "fix.h"
@@ -27,9 +29,13 @@ class FixLiquidBridge : public Fix {
   ~FixLiquidBridge();
 
   int setmask();
+  void pre_delete(bool unfixflag);
   void init();
+  void setup_pre_exchange();
   void setup(int);
+  void pre_exchange();
   void post_force(int);
+  void post_run();
 
   double compute_vector(int);
   double memory_usage();
@@ -67,6 +73,11 @@ class FixLiquidBridge : public Fix {
 
   enum class Model { Migration, Suction };
 
+  /// Drops what replaced or removed instances of this fix left for their
+  /// successor in `lmp` (called when LIGGGHTS (re)creates its style tables,
+  /// i.e. at start-up and after `clear`).
+  static void forget_replaced_states(LAMMPS* lmp);
+
  private:
   // --- settings (see doc/fix_liquid_bridge.md) ---
   Model model_ = Model::Migration;
@@ -76,6 +87,10 @@ class FixLiquidBridge : public Fix {
   double max_bridge_volume_ = -1.0;
   double mu_ = 0.0;                // film-flow conductance [m^3/(Pa s)]
   int suction_every_ = 1;          // M1: solve for the pressure every N steps
+  double insert_film_ = 0.0;       // film of a grain created after the start [m^3]
+  double insert_content_ = 0.0;    // or: film / solid volume of such a grain
+  std::string file_path_;          // `file PATH N`: the vector every N steps
+  int file_every_ = 0;
 
   // --- connection to the pair style ---
   const liquid::LiquidBridgeContact* contact_ = nullptr;
@@ -85,11 +100,29 @@ class FixLiquidBridge : public Fix {
   double rmin_ = 0.0, rmax_ = 0.0;     // grain radii seen at the last init
 
   // --- state ---
-  double* film_ = nullptr;  // per atom, owned + ghost
+  // Per atom, owned + ghost: the film; a grain created after the start
+  // carries kPendingFilm until its film is set at the next rebuild.
+  double* film_ = nullptr;
+  // Per atom: the grain's ID as LIGGGHTS' contact history knows it (the ID
+  // at the end of the last run), to follow delete_atoms' renumbering.
+  int* history_tag_ = nullptr;
   bool initialized_ = false;
   double initial_total_ = 0.0;
   double ruptures_ = 0.0, formations_ = 0.0;
   double suction_pressure_ = 0.0;  // M1 Laplace pressure [Pa]
+  // The balance (doc, "Conservation"): liquid given to created grains,
+  // liquid of grains that left or were deleted, bridges LIGGGHTS dropped.
+  double added_ = 0.0, removed_ = 0.0, lost_bridges_ = 0.0;
+  double setup_content_ = -1.0, setup_volume_ = -1.0;  // what initialised the liquid
+  // Liquid and grains just before the last rebuild (or at the end of the
+  // last run), to account for grains that are gone after it.
+  bool before_valid_ = false;
+  double before_total_ = 0.0, before_grains_ = 0.0;
+  bool rebuild_pending_ = false;
+  // Output file (rank 0).
+  FILE* file_ = nullptr;
+  std::string adopted_file_path_;  // file of the fix this one replaced
+  bigint last_written_step_ = -1;
 
   // Per-grain scratch for the parallel pattern (physics.md section 5).
   static const int kMaxEvents = 4;  // ruptures per grain per step kept apart
@@ -104,6 +137,21 @@ class FixLiquidBridge : public Fix {
   CommStage comm_stage_ = CommStage::Film;
 
   void parse_arguments(int narg, char** arg);
+  [[noreturn]] void fail_all(const char* message);
+  [[noreturn]] void fail_one(const char* message);
+  void adopt_state_of_replaced_fix();
+  void warn_if_setup_changed();
+  void measure_before_rebuild();
+  std::vector<double> global_state() const;
+  void set_global_state(const double* state, int n);
+  void remap_history_partners();
+  void reconcile_after_rebuild();
+  double pending_film(int i) const;
+  double balance_reference() const;
+  void open_file(bool append);
+  void write_file_row();
+  void vector_values(double* values);
+  void report_out_of_reach(double volume, double rupture_distance);
   void check_setup_prerequisites();
   void initialise_bridges();
   void check_bridges_in_reach();

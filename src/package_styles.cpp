@@ -10,6 +10,24 @@
 // (template GranStyle<normal, tangential, cohesion, rolling, surface>), so
 // a new cohesion model is usable with exactly the combinations listed in
 // kGranVariants below. Fixes and computes go into Modify's style tables.
+//
+// `clear` (Input::clear: lmp->destroy(); lmp->create(); lmp->post_create())
+// builds new style tables from LIGGGHTS' compiled-in lists, which do not
+// know this package. The options were: drive the input from main() and
+// re-register after each `clear` (but `clear` may come from an `include`d
+// file, a `jump` loop or a variable command, all inside Input); replace the
+// `clear` command (impossible: Input handles it before looking up commands);
+// or run code whenever LIGGGHTS calls LAMMPS::post_create(). The last is the
+// least fragile: libliggghts calls post_create() through its procedure
+// linkage table, so a definition in the executable takes precedence (ELF
+// symbol interposition, the mechanism behind replacing malloc). Ours runs
+// LIGGGHTS' own post_create (looked up with dlsym(RTLD_NEXT)) and then
+// registers the styles again. It also runs when LAMMPS is constructed.
+// doc/fix_liquid_bridge.md, "Restrictions"; tests/liggghts/test_workflows.py.
+#include <dlfcn.h>
+#include <cstdio>
+#include <cstdlib>
+
 #include "fix_insert_stream.h"  // pair_gran_base.h needs it first
 #include "contact_models.h"
 #include "fix_wall_gran_base.h"
@@ -81,6 +99,8 @@ LAMMPS_NS::Compute* create_compute(LAMMPS_NS::LAMMPS* lmp, int iarg, int narg, c
 void register_package_styles(LAMMPS_NS::LAMMPS* lmp) {
   static const bool models_registered = (register_cohesion_model(), true);
   (void)models_registered;
+  // New style tables: a new Modify, so no fix of the old one is replaced.
+  LAMMPS_NS::FixLiquidBridge::forget_replaced_states(lmp);
 
   auto& fixes = detail::fix_map(lmp->modify);
   fixes["liquid/bridge"] = &create_fix<LAMMPS_NS::FixLiquidBridge>;
@@ -91,3 +111,17 @@ void register_package_styles(LAMMPS_NS::LAMMPS* lmp) {
 }
 
 }  // namespace liquid
+
+// See the top of this file: runs at construction and after every `clear`.
+void LAMMPS_NS::LAMMPS::post_create() {
+  using PostCreate = void (*)(LAMMPS_NS::LAMMPS*);
+  static const PostCreate liggghts_post_create = reinterpret_cast<PostCreate>(
+      dlsym(RTLD_NEXT, "_ZN9LAMMPS_NS6LAMMPS11post_createEv"));
+  if (!liggghts_post_create) {
+    fprintf(stderr, "ERROR: liggghts-liquid: LIGGGHTS' LAMMPS::post_create not found (%s)\n",
+            dlerror());
+    exit(1);
+  }
+  liggghts_post_create(this);
+  liquid::register_package_styles(this);
+}

@@ -4,6 +4,9 @@
 //   `compute` commands look styles up in. LIGGGHTS fills them from
 //   style_fix.h / style_compute.h at compile time and offers no public way to
 //   add to them.
+// - FixContactHistory::partner_, the partner IDs of each grain's contact
+//   history, which fix liquid/bridge renumbers after `delete_atoms` has
+//   compressed the atom IDs (there is only a read accessor).
 // - Settings::registerSetting<T>, the generic form behind registerOnOff /
 //   registerDoubleSetting, needed for keywords with named choices
 //   (`capillary_force willett`) of `cohesion liquid/bridge` (choice_setting.h).
@@ -18,6 +21,7 @@
 #include <map>
 #include <string>
 
+#include "fix_contact_history.h"
 #include "modify.h"
 
 namespace liquid {
@@ -41,14 +45,25 @@ struct ModifyComputeMap {
   friend type member_pointer(ModifyComputeMap);
 };
 
+struct ContactHistoryPartners {
+  using type = int** LAMMPS_NS::FixContactHistory::*;
+  friend type member_pointer(ContactHistoryPartners);
+};
+
 template struct PrivateMember<ModifyFixMap, &LAMMPS_NS::Modify::fix_map>;
 template struct PrivateMember<ModifyComputeMap, &LAMMPS_NS::Modify::compute_map>;
+template struct PrivateMember<ContactHistoryPartners, &LAMMPS_NS::FixContactHistory::partner_>;
 
 inline std::map<std::string, FixCreator>& fix_map(LAMMPS_NS::Modify* modify) {
   return *(modify->*member_pointer(ModifyFixMap{}));
 }
 inline std::map<std::string, ComputeCreator>& compute_map(LAMMPS_NS::Modify* modify) {
   return *(modify->*member_pointer(ModifyComputeMap{}));
+}
+
+/// partners(history)[i][k]: the atom ID of grain i's k-th history partner.
+inline int** history_partners(LAMMPS_NS::FixContactHistory* history) {
+  return history->*member_pointer(ContactHistoryPartners{});
 }
 
 }  // namespace detail
