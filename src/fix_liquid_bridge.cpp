@@ -282,6 +282,7 @@ void FixLiquidBridge::init() {
   if (!contact_)
     error->all(FLERR, "fix liquid/bridge requires pair_style gran with cohesion liquid/bridge");
   pair_ = static_cast<PairGran*>(force->pair_match("gran", 0));
+  images_ = liquid::find_ghost_image_provider(modify);
   if (!pair_) error->all(FLERR, "fix liquid/bridge requires pair_style gran");
   if (force->newton_pair)
     error->all(FLERR, "fix liquid/bridge requires newton off (the granular default)");
@@ -351,6 +352,12 @@ void FixLiquidBridge::forward(CommStage stage, int per_atom) {
   comm_stage_ = stage;
   comm_forward = per_atom;
   comm->forward_comm_fix(this);
+  if (images_) {  // extra ghosts (fix wedge/periodic): the event directions are vectors
+    std::vector<int> vectors;
+    if (stage == CommStage::Events)
+      for (int k = 0; k < kMaxEvents; ++k) vectors.push_back(1 + 4 * k);
+    images_->forward_images(this, vectors);
+  }
   comm_forward = kEventStride;
 }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "fix.h"
+#include "ghost_image_provider.h"
 #include "liquid_bridge_contact.h"
 
 namespace LAMMPS_NS {
@@ -81,6 +82,7 @@ class FixLiquidBridge : public Fix {
   const liquid::LiquidBridgeContact* contact_ = nullptr;
   int volume_offset_ = -1;
   class PairGran* pair_ = nullptr;
+  liquid::GhostImageProvider* images_ = nullptr;  // e.g. fix wedge/periodic
   double covered_gap_factor_ = 0.0;  // contact_distance_factor - 1
   double rmin_ = 0.0, rmax_ = 0.0;     // grain radii seen at the last init
 

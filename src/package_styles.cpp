@@ -5,6 +5,7 @@
 //   fix liquid/bridge                  fix_liquid_bridge.{h,cpp}
 //   compute liquid/atom                compute_liquid_atom.{h,cpp}
 //   compute liquid/bridge/local        compute_liquid_bridge_local.{h,cpp}
+//   fix wedge/periodic                 fix_wedge_periodic.{h,cpp}
 //
 // LIGGGHTS 3.8 compiles one pair class per combination of contact models
 // (template GranStyle<normal, tangential, cohesion, rolling, surface>), so
@@ -25,6 +26,7 @@
 #include "compute_liquid_atom.h"
 #include "compute_liquid_bridge_local.h"
 #include "fix_liquid_bridge.h"
+#include "fix_wedge_periodic.h"
 
 namespace liquid {
 namespace {
@@ -84,6 +86,7 @@ void register_package_styles(LAMMPS_NS::LAMMPS* lmp) {
 
   auto& fixes = detail::fix_map(lmp->modify);
   fixes["liquid/bridge"] = &create_fix<LAMMPS_NS::FixLiquidBridge>;
+  fixes["wedge/periodic"] = &create_fix<LAMMPS_NS::FixWedgePeriodic>;
 
   auto& computes = detail::compute_map(lmp->modify);
   computes["liquid/atom"] = &create_compute<LAMMPS_NS::ComputeLiquidAtom>;

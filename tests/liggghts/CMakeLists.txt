@@ -8,7 +8,7 @@ set(LIGGGHTS_TEST_ENV
   MPIEXEC=${MPIEXEC_EXECUTABLE}
   PYTHONDONTWRITEBYTECODE=1)
 
-foreach(name foundation bridge_mechanics bad_input conservation)
+foreach(name foundation bridge_mechanics bad_input conservation wedge_periodic)
   add_test(NAME liggghts_${name}
     COMMAND ${SYSTEM_PYTHON3} -m pytest -q -p no:cacheprovider
             ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
