@@ -145,3 +145,141 @@ def test_pair_across_a_face_feels_what_it_feels_inside_the_sector():
     _, inside = pair(0.5 * ALPHA, 1.2, 1)
     _, across = pair(ALPHA - 0.04, 1.2, 1)
     match_rotated(inside, across, ALPHA - 0.04 - 0.5 * ALPHA)
+
+
+def write_ring_packing(path, alpha=ALPHA, radii_mm=(21.0, 22.2, 23.4, 24.6, 25.8, 27.0, 28.2),
+                       layers=4):
+    """Rings about z of grains touching along phi and up z (overlap 0.1 %):
+    ring k holds n_k grains of chord spacing c_k = 2 r sin(alpha / 2 n_k),
+    diameter 1.001 c_k, at phi = (j + 1/2) alpha / n_k, so that the packing
+    is periodic under the rotation by alpha. Returns the number of grains."""
+    lines, tag = [], 0
+    for r_mm in radii_mm:
+        r = r_mm * 1e-3
+        n = math.ceil(r * alpha / 0.00095)
+        chord = 2 * r * math.sin(alpha / (2 * n))
+        d = 1.001 * chord
+        for m in range(layers):
+            z = 0.0006 + m * 0.999 * d
+            for j in range(n):
+                phi = (j + 0.5) * alpha / n
+                tag += 1
+                lines.append(f"create_atoms 1 single {r * math.cos(phi)!r} {r * math.sin(phi)!r} "
+                             f"{z!r} units box")
+                lines.append(f"set atom {tag} density 2500 diameter {d!r}")
+    Path(path).write_text("\n".join(lines) + "\n")
+    return tag
+
+
+def test_rigidly_rotating_ring_keeps_its_energy_and_bridges(tmp_path):
+    """Periodic in phi the sector's packing is a closed ring; turning it
+    rigidly about z (v = Omega x r, spin Omega) through two sector angles,
+    every grain crossing the faces twice, it must stay a rigid body: the
+    kinetic energy of the rigid rotation (computed here from the grains),
+    every bridge, the liquid, each grain's radius and the angle it turned by."""
+    alpha, omega, nsteps, dt = 0.15, 5.0, 30000, 2e-6
+    n = write_ring_packing(tmp_path / "rings.in", alpha=alpha,
+                           radii_mm=(22.0, 23.2, 24.4, 25.6, 26.8, 28.0))
+    run = run_deck("wedge_rigid.in", 1, {"grains": tmp_path / "rings.in", "alpha": alpha,
+                                         "omega_z": omega, "nsteps": nsteps,
+                                         "thermo_every": 1000}, workdir=tmp_path)
+    assert run.returncode == 0, run.output[-3000:]
+    (_, start), (_, end) = read_dump(tmp_path / "rigid.dump")
+    r0 = np.hypot(start["x"], start["y"])
+    inertia = 0.4 * start["mass"] * start["radius"] ** 2
+    ke_rigid = 0.5 * np.sum(start["mass"] * (omega * r0) ** 2 + inertia * omega ** 2)
+    assert run.thermo[0]["KinEng"] + run.thermo[0]["c_rke"] == pytest.approx(ke_rigid, rel=1e-12)
+    for row in run.thermo:
+        # the ring breathes under its centrifugal load: a few 1e-3 of the energy
+        assert row["KinEng"] + row["c_rke"] == pytest.approx(ke_rigid, rel=5e-3), row
+        assert row["f_liquid[4]"] == run.thermo[0]["f_liquid[4]"] > 150, row
+        assert row["f_liquid[5]"] == 0, row
+        assert abs(row["f_liquid[7]"]) < 1e-12
+    assert run.last("f_wedge[1]") == 2 * n, "every grain crosses a face twice"
+    # Each ring contracts a little under its bridges' pull and turns a little
+    # faster (angular momentum): the same for all its grains, wherever they
+    # crossed, as rotational symmetry demands.
+    r1 = np.hypot(end["x"], end["y"])
+    assert np.abs(r1 - r0).max() < 5e-5
+    turned = omega * nsteps * dt
+    dphi = np.arctan2(end["y"], end["x"]) - np.arctan2(start["y"], start["x"])
+    dphi = (dphi - turned + 0.5 * alpha) % alpha - 0.5 * alpha  # modulo the sector
+    assert np.abs(dphi).max() < 2e-3
+    rings = np.round(r0 * 1e4)
+    assert len(set(rings)) == 6
+    for ring in set(rings):
+        grains = rings == ring
+        assert np.ptp(r1[grains]) < 1e-9, ring
+        assert np.ptp(dphi[grains]) < 1e-7, ring
+    spins = vectors(end, SPIN)
+    assert np.abs(spins[:, 2] - omega).max() < 0.05 * omega
+
+
+STL = Path(__file__).resolve().parents[2] / "tools" / "make_split_bottom_stl.py"
+SHEAR = {"nsettle": 3000, "nshear": 12000, "wall_speed": 0.5, "thermo_every": 1000}
+
+
+def sheared_sector(workdir, nprocs, **extra):
+    import subprocess
+    import sys
+    subprocess.run([sys.executable, str(STL), "circular", "--r-in-mm", "20", "--r-slit-mm", "25",
+                    "--r-out-mm", "30", "--wall-height-mm", "6", "--segments", "120",
+                    "--outdir", str(workdir)], check=True, stdout=subprocess.DEVNULL)
+    run = run_deck("wedge_shear.in", nprocs, dict(SHEAR, stl_dir=workdir, **extra),
+                   workdir=workdir)
+    assert run.returncode == 0, run.output[-3000:]
+    return run
+
+
+def assert_liquid_conserved(run, total0):
+    for row in run.thermo:
+        assert abs(row["f_liquid[1]"] - total0) <= 1e-12 * total0, row
+        assert abs(row["f_liquid[7]"]) < 1e-12, row
+        assert row["f_liquid[1]"] == pytest.approx(row["f_liquid[2]"] + row["f_liquid[3]"],
+                                                  rel=1e-14)
+
+
+_sheared = {}
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_sheared_sector_conserves_liquid(nprocs, tmp_path_factory):
+    """The sector sheared by its rotating inner cylinder and bottom ring
+    (meshes moved by fix move/mesh) under gravity, with grains crossing the
+    faces and bridges across them forming and rupturing: liquid conserved to
+    1e-12 on 1 and 2 ranks (split along z)."""
+    run = sheared_sector(tmp_path_factory.mktemp(f"shear{nprocs}"), nprocs)
+    _sheared[nprocs] = run
+    assert_liquid_conserved(run, run.thermo[0]["f_liquid[1]"])
+    assert run.last("f_wedge[1]") > 20, "grains must cross the faces"
+    assert run.last("f_liquid[5]") > 100 and run.last("f_liquid[6]") > 300
+    assert run.last("f_wedge[2]") > 50, "images across the faces"
+
+
+def test_sheared_sector_one_and_two_ranks_agree():
+    if 1 not in _sheared or 2 not in _sheared:
+        pytest.skip("needs both sheared runs")
+    one, two = _sheared[1], _sheared[2]
+    assert one.last("f_liquid[1]") == pytest.approx(two.last("f_liquid[1]"), rel=1e-12)
+    # the same dynamics until round-off differences grow (chaos): the first
+    # thousands of steps agree to round-off
+    for k in range(1, 4):
+        assert one.thermo[k]["KinEng"] == pytest.approx(two.thermo[k]["KinEng"], rel=1e-9)
+        assert one.thermo[k]["f_liquid[4]"] == two.thermo[k]["f_liquid[4]"]
+        assert one.thermo[k]["f_wedge[1]"] == two.thermo[k]["f_wedge[1]"]
+    assert one.last("f_liquid[4]") == pytest.approx(two.last("f_liquid[4]"), rel=0.1)
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_restart_of_a_sheared_sector_keeps_its_liquid(nprocs, tmp_path_factory):
+    workdir = tmp_path_factory.mktemp(f"restart{nprocs}")
+    first = sheared_sector(workdir, nprocs, nshear=4000)
+    total0 = first.thermo[0]["f_liquid[1]"]
+    assert_liquid_conserved(first, total0)
+    second = sheared_sector(workdir, nprocs, nshear=6000, **{"from": "restart"})
+    assert_liquid_conserved(second, total0)
+    start, end = second.thermo[0], first.thermo[-1]
+    assert start["f_liquid[1]"] == pytest.approx(end["f_liquid[1]"], rel=1e-14)
+    assert start["f_liquid[4]"] == end["f_liquid[4]"]
+    assert start["f_liquid[3]"] == pytest.approx(end["f_liquid[3]"], rel=1e-12, abs=1e-25)
+    assert second.last("f_wedge[1]") > 0, "grains cross the faces after the restart"
