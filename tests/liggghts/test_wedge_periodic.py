@@ -329,3 +329,29 @@ def test_unsupported_set_up_is_one_clear_error(name, tmp_path):
     assert errors, run.output[-2000:]
     assert message in errors[0], errors[0]
     assert "Step" not in run.output, "the error must come before the first step"
+
+
+def test_paper_sector_deck_smoke(tmp_path):
+    """input_scripts/split_bottom_sector.in, the paper's sector (radii
+    100/150/180 mm, 0.0873 rad) with 5 mm filling instead of 15 and a few
+    thousand steps of pour, relaxation and shear, on 2 ranks: every grain
+    inserted and kept, liquid conserved to 1e-12 while bridges form and
+    rupture."""
+    repo = Path(__file__).resolve().parents[2]
+    run = run_deck(repo / "input_scripts" / "split_bottom_sector.in", 2,
+                   {"outdir": tmp_path / "out", "tools": repo / "tools", "python": "/usr/bin/python3",
+                    "height_mm": 5, "pour_time": 0.05, "relax_time": 0.01, "turns": 0.0003,
+                    "ndumps": 2, "nvtk": 1, "nthermo": 6, "nrestart": 2}, workdir=tmp_path)
+    assert run.returncode == 0, run.output[-3000:]
+    assert "Less insertions than requested" not in run.output
+    wet = [row for row in run.thermo if "liquid[7" in row]
+    assert len(wet) > 8
+    n = wet[0]["Atoms"]
+    assert n > 1000
+    total0 = wet[0]["f_liquid[1]"]
+    for row in wet:
+        assert row["Atoms"] == n
+        assert abs(row["f_liquid[7]"]) < 1e-12, row
+        assert abs(row["f_liquid[1]"] - total0) <= 1e-12 * total0
+    assert wet[-1]["f_liquid[6]"] > 100, "bridges form"
+    assert (tmp_path / "out" / "split_bottom_sector.restart").exists()
