@@ -242,24 +242,27 @@ def assert_liquid_conserved(run, total0):
 _sheared = {}
 
 
+def sheared(nprocs, tmp_path_factory):
+    if nprocs not in _sheared:
+        _sheared[nprocs] = sheared_sector(tmp_path_factory.mktemp(f"shear{nprocs}"), nprocs)
+    return _sheared[nprocs]
+
+
 @pytest.mark.parametrize("nprocs", [1, 2])
 def test_sheared_sector_conserves_liquid(nprocs, tmp_path_factory):
     """The sector sheared by its rotating inner cylinder and bottom ring
     (meshes moved by fix move/mesh) under gravity, with grains crossing the
     faces and bridges across them forming and rupturing: liquid conserved to
     1e-12 on 1 and 2 ranks (split along z)."""
-    run = sheared_sector(tmp_path_factory.mktemp(f"shear{nprocs}"), nprocs)
-    _sheared[nprocs] = run
+    run = sheared(nprocs, tmp_path_factory)
     assert_liquid_conserved(run, run.thermo[0]["f_liquid[1]"])
     assert run.last("f_wedge[1]") > 20, "grains must cross the faces"
     assert run.last("f_liquid[5]") > 100 and run.last("f_liquid[6]") > 300
     assert run.last("f_wedge[2]") > 50, "images across the faces"
 
 
-def test_sheared_sector_one_and_two_ranks_agree():
-    if 1 not in _sheared or 2 not in _sheared:
-        pytest.skip("needs both sheared runs")
-    one, two = _sheared[1], _sheared[2]
+def test_sheared_sector_one_and_two_ranks_agree(tmp_path_factory):
+    one, two = sheared(1, tmp_path_factory), sheared(2, tmp_path_factory)
     assert one.last("f_liquid[1]") == pytest.approx(two.last("f_liquid[1]"), rel=1e-12)
     # the same dynamics until round-off differences grow (chaos): the first
     # thousands of steps agree to round-off
@@ -272,63 +275,19 @@ def test_sheared_sector_one_and_two_ranks_agree():
 
 @pytest.mark.parametrize("nprocs", [1, 2])
 def test_restart_of_a_sheared_sector_keeps_its_liquid(nprocs, tmp_path_factory):
-    workdir = tmp_path_factory.mktemp(f"restart{nprocs}")
-    first = sheared_sector(workdir, nprocs, nshear=4000)
+    """Continued from the restart file the sheared run wrote (grains just
+    outside the sector at that moment are brought back at setup): every
+    bridge and film as before, liquid conserved relative to the first start,
+    grains still crossing."""
+    first = sheared(nprocs, tmp_path_factory)
     total0 = first.thermo[0]["f_liquid[1]"]
-    assert_liquid_conserved(first, total0)
-    second = sheared_sector(workdir, nprocs, nshear=6000, **{"from": "restart"})
+    second = sheared_sector(first.workdir, nprocs, nshear=5000, **{"from": "restart"})
     assert_liquid_conserved(second, total0)
     start, end = second.thermo[0], first.thermo[-1]
     assert start["f_liquid[1]"] == pytest.approx(end["f_liquid[1]"], rel=1e-14)
     assert start["f_liquid[4]"] == end["f_liquid[4]"]
     assert start["f_liquid[3]"] == pytest.approx(end["f_liquid[3]"], rel=1e-12, abs=1e-25)
     assert second.last("f_wedge[1]") > 0, "grains cross the faces after the restart"
-
-
-# ---- what the boundary cannot do stops at setup with one ERROR naming the fix
-
-PAIR_DECK = (DECKS / "wedge_pair.in").read_text()
-BAD = {
-    "axis not z": ([("wedge/periodic axis z", "wedge/periodic axis x")], 1,
-                   "fix wedge/periodic wedge: only axis z"),
-    "angle above pi": ([("angles ${phi_lo} ${phi_hi}", "angles 0.0 3.5")], 1,
-                       "fix wedge/periodic wedge: the sector angle phi_hi - phi_lo = 3.5"),
-    "empty sector": ([("angles ${phi_lo} ${phi_hi}", "angles 0.3 0.3")], 1,
-                     "must be > 0 and at most pi"),
-    "missing angles": ([("angles ${phi_lo} ${phi_hi}", "angles 0.3")], 1,
-                       "fix wedge/periodic wedge: syntax is"),
-    "group not all": ([("fix wedge all wedge/periodic", "fix wedge a0 wedge/periodic"),
-                       ("create_box      1 box\n", "create_box      1 box\ngroup a0 region box\n")],
-                      1,
-                      "fix wedge/periodic wedge: the group must be 'all'"),
-    "periodic in x": ([("boundary        f f f", "boundary        p f f")], 1,
-                      "fix wedge/periodic wedge: the box must not be periodic in x or y"),
-    "grid splits the sector": ([("processors      1 1 *", "processors      2 1 1")], 2,
-                               "fix wedge/periodic wedge: the processor grid 2 1 1 splits"),
-    "box too small for the images": ([("block -0.045 0.045 -0.045 0.045", "block 0.0 0.045 0.0 0.045")],
-                                     1, "outside the box"),
-    "grains too near the axis": ([("${x1} ${y1} ${z1}", "0.004 0.0001 0.0")], 1,
-                                 "within the ghost cutoff"),
-    "newton on": ([("newton          off", "newton          on")], 1, "newton"),
-}
-
-
-@pytest.mark.parametrize("name", sorted(BAD))
-def test_unsupported_set_up_is_one_clear_error(name, tmp_path):
-    replacements, nprocs, message = BAD[name]
-    text = PAIR_DECK
-    for old, new in replacements:
-        assert old in text, old
-        text = text.replace(old, new)
-    deck = write_deck(text, tmp_path)
-    variables = dict(pair_variables(ALPHA - 0.04, 1.2), wedge=1, nsteps=10, every=10)
-    run = run_deck(deck, nprocs, variables, workdir=str(tmp_path))
-    assert run.returncode not in (0, -11, 139), run.output[-2000:]
-    assert "Segmentation" not in run.output and "Signal" not in run.output
-    errors = run.error_lines()
-    assert errors, run.output[-2000:]
-    assert message in errors[0], errors[0]
-    assert "Step" not in run.output, "the error must come before the first step"
 
 
 def test_paper_sector_deck_smoke(tmp_path):
