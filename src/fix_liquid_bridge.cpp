@@ -613,6 +613,7 @@ void FixLiquidBridge::init() {
   check_setup_prerequisites();
   pair_ = static_cast<PairGran*>(force->pair_match("gran", 0));
   if (!pair_) error->fix_error(FLERR, this, "requires pair_style gran");
+  images_ = liquid::find_ghost_image_provider(modify);
   if (neighbor->contactDistanceFactor < 1.0 + covered_gap_factor_ * (1.0 - 1e-12))
     error->fix_error(FLERR, this, "neighbor contact_distance_factor too small for "
                                   "max_bridge_volume (internal: cohesion model did not "
@@ -680,6 +681,12 @@ void FixLiquidBridge::forward(CommStage stage, int per_atom) {
   comm_stage_ = stage;
   comm_forward = per_atom;
   comm->forward_comm_fix(this);
+  if (images_) {  // extra ghosts (fix wedge/periodic): the event directions are vectors
+    std::vector<int> vectors;
+    if (stage == CommStage::Events)
+      for (int k = 0; k < kMaxEvents; ++k) vectors.push_back(1 + 4 * k);
+    images_->forward_images(this, vectors);
+  }
   comm_forward = kEventStride;
 }
 
