@@ -6,15 +6,11 @@
 #include <signal.h>
 #include <string.h>
 
-#include <map>
-#include <set>
 #include <string>
 #include <vector>
 
-#include "contact_models.h"
 #include "input.h"
 #include "lammps.h"
-#include "modify.h"
 #include "signal_handling.h"
 #include "universe.h"
 
@@ -27,8 +23,7 @@ namespace liquid {
 namespace detail {
 
 // LAMMPS::help() and LAMMPS::print_style() are private; LIGGGHTS calls help()
-// from its constructor, before a package can add styles. The cohesion-model
-// table of the contact-model factory is private too. Same shim as
+// from its constructor, before a package can add styles. Same shim as
 // private_access.h.
 struct LammpsHelp {
   using type = void (LAMMPS::*)();
@@ -38,13 +33,8 @@ struct LammpsPrintStyle {
   using type = void (LAMMPS::*)(const char*, int&);
   friend type member_pointer(LammpsPrintStyle);
 };
-struct FactoryCohesionModels {
-  using type = std::map<std::string, int> LIGGGHTS::ContactModels::Factory::*;
-  friend type member_pointer(FactoryCohesionModels);
-};
 template struct PrivateMember<LammpsHelp, &LAMMPS::help>;
 template struct PrivateMember<LammpsPrintStyle, &LAMMPS::print_style>;
-template struct PrivateMember<FactoryCohesionModels, &LIGGGHTS::ContactModels::Factory::cohesion_models>;
 
 }  // namespace detail
 }  // namespace liquid
@@ -65,21 +55,6 @@ void install_signal_handlers() {
 }
 
 bool is_help_flag(const char* arg) { return strcmp(arg, "-h") == 0 || strcmp(arg, "-help") == 0; }
-
-template <typename Map>
-std::set<std::string> keys(const Map& map) {
-  std::set<std::string> names;
-  for (const auto& entry : map) names.insert(entry.first);
-  return names;
-}
-
-template <typename Map>
-std::vector<std::string> added_keys(const std::set<std::string>& before, const Map& after) {
-  std::vector<std::string> added;
-  for (const auto& entry : after)
-    if (!before.count(entry.first)) added.push_back(entry.first);
-  return added;
-}
 
 // One section in LIGGGHTS' format: its title line (`* Fix styles`, as
 // LAMMPS::help() spells it) and the names in columns.
@@ -103,21 +78,15 @@ void print_help(int argc, char** argv) {
   args.push_back(nullptr);
   LAMMPS* lmp = new LAMMPS(static_cast<int>(args.size()) - 1, args.data(), MPI_COMM_WORLD);
 
-  auto& cohesion = LIGGGHTS::ContactModels::Factory::instance().*
-                   member_pointer(liquid::detail::FactoryCohesionModels{});
-  const auto cohesion_before = keys(cohesion);
-  const auto fixes_before = keys(liquid::detail::fix_map(lmp->modify));
-  const auto computes_before = keys(liquid::detail::compute_map(lmp->modify));
-  liquid::register_package_styles(lmp);
-
+  // The styles are registered already (LAMMPS::post_create, package_styles.cpp).
+  const liquid::PackageStyleNames& names = liquid::package_style_names();
   if (lmp->universe->me == 0 && lmp->screen) {
     (lmp->*member_pointer(liquid::detail::LammpsHelp{}))();
     fprintf(lmp->screen,
             "\nStyles of the liquid-bridge package (liggghts-liquid), registered at start-up\n\n");
-    print_section(lmp, "Cohesion models for pair gran:", added_keys(cohesion_before, cohesion));
-    print_section(lmp, "Fix styles", added_keys(fixes_before, liquid::detail::fix_map(lmp->modify)));
-    print_section(lmp, "Compute styles:",
-                  added_keys(computes_before, liquid::detail::compute_map(lmp->modify)));
+    print_section(lmp, "Cohesion models for pair gran:", names.cohesion_models);
+    print_section(lmp, "Fix styles", names.fixes);
+    print_section(lmp, "Compute styles:", names.computes);
   }
   delete lmp;
 }

@@ -51,6 +51,8 @@ namespace {
 
 using namespace LIGGGHTS::ContactModels;
 
+const char* const kCohesionModel = "liquid/bridge";
+
 template <int Normal, int Tangential, int Rolling>
 void register_gran_variant() {
   typedef GranStyle<Normal, Tangential, COHESION_LIQUID_BRIDGE, Rolling, SURFACE_DEFAULT> Style;
@@ -80,7 +82,7 @@ void register_rolling_variants() {
 // model hooke | hertz, tangential history | no_history,
 // rolling_friction off | epsd2 | cdt, surface default.
 void register_cohesion_model() {
-  Factory::instance().addCohesionModel("liquid/bridge", COHESION_LIQUID_BRIDGE);
+  Factory::instance().addCohesionModel(kCohesionModel, COHESION_LIQUID_BRIDGE);
   register_rolling_variants<HOOKE, TANGENTIAL_HISTORY>();
   register_rolling_variants<HOOKE, TANGENTIAL_NO_HISTORY>();
   register_rolling_variants<HERTZ, TANGENTIAL_HISTORY>();
@@ -96,6 +98,24 @@ LAMMPS_NS::Compute* create_compute(LAMMPS_NS::LAMMPS* lmp, int iarg, int narg, c
   return new T(lmp, iarg, narg, arg);
 }
 
+// The package's fix and compute styles: one line each.
+struct FixStyle {
+  const char* name;
+  detail::FixCreator create;
+};
+struct ComputeStyle {
+  const char* name;
+  detail::ComputeCreator create;
+};
+const FixStyle kFixStyles[] = {
+    {"liquid/bridge", &create_fix<LAMMPS_NS::FixLiquidBridge>},
+    {"wedge/periodic", &create_fix<LAMMPS_NS::FixWedgePeriodic>},
+};
+const ComputeStyle kComputeStyles[] = {
+    {"liquid/atom", &create_compute<LAMMPS_NS::ComputeLiquidAtom>},
+    {"liquid/bridge/local", &create_compute<LAMMPS_NS::ComputeLiquidBridgeLocal>},
+};
+
 }  // namespace
 
 void register_package_styles(LAMMPS_NS::LAMMPS* lmp) {
@@ -105,12 +125,20 @@ void register_package_styles(LAMMPS_NS::LAMMPS* lmp) {
   LAMMPS_NS::FixLiquidBridge::forget_replaced_states(lmp);
 
   auto& fixes = detail::fix_map(lmp->modify);
-  fixes["liquid/bridge"] = &create_fix<LAMMPS_NS::FixLiquidBridge>;
-  fixes["wedge/periodic"] = &create_fix<LAMMPS_NS::FixWedgePeriodic>;
-
+  for (const auto& style : kFixStyles) fixes[style.name] = style.create;
   auto& computes = detail::compute_map(lmp->modify);
-  computes["liquid/atom"] = &create_compute<LAMMPS_NS::ComputeLiquidAtom>;
-  computes["liquid/bridge/local"] = &create_compute<LAMMPS_NS::ComputeLiquidBridgeLocal>;
+  for (const auto& style : kComputeStyles) computes[style.name] = style.create;
+}
+
+const PackageStyleNames& package_style_names() {
+  static const PackageStyleNames names = [] {
+    PackageStyleNames n;
+    n.cohesion_models.push_back(kCohesionModel);
+    for (const auto& style : kFixStyles) n.fixes.push_back(style.name);
+    for (const auto& style : kComputeStyles) n.computes.push_back(style.name);
+    return n;
+  }();
+  return names;
 }
 
 }  // namespace liquid

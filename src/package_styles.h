@@ -1,6 +1,9 @@
 // Registration of every LIGGGHTS style this package adds (package_styles.cpp).
 #pragma once
 
+#include <string>
+#include <vector>
+
 namespace LAMMPS_NS {
 class LAMMPS;
 }
@@ -12,5 +15,11 @@ namespace liquid {
 /// computes to this LAMMPS instance's style tables. Call after constructing
 /// LAMMPS and before reading the input.
 void register_package_styles(LAMMPS_NS::LAMMPS* lmp);
+
+/// The style names register_package_styles() adds, by kind (for `-h`).
+struct PackageStyleNames {
+  std::vector<std::string> cohesion_models, fixes, computes;
+};
+const PackageStyleNames& package_style_names();
 
 }  // namespace liquid
