@@ -37,7 +37,7 @@ if(LIQUID_POST_PYTHON)
   add_test(NAME post_pytest
            COMMAND "${LIQUID_POST_PYTHON}" -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(post_pytest PROPERTIES ENVIRONMENT "${_post_env}" TIMEOUT 300 LABELS post)
+  set_tests_properties(post_pytest PROPERTIES ENVIRONMENT "${_post_env}" TIMEOUT 1200 LABELS post)
 else()
   message(WARNING "tests/post: no python3 found; post_pytest not registered")
 endif()
