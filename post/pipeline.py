@@ -488,7 +488,8 @@ def draw_figures(args, st, s, out, bins_csv, atoms, bridges):
     when = last_w.get("shear_text") or "window %d" % last_w["index"]
     label = "%s, %s" % (st.label, when)
     if c:
-        figures.run(["cost", "--out", os.path.join(out, "cost.png"), "--title", st.label] +
+        figures.run(["cost", "--out", os.path.join(out, "cost.png"), "--title",
+                     "%s: cost of the fit of C, windows up to %s" % (st.label, when)] +
                     sum([["--profile", "%s=%s" % (QUANTITY_WORDS[q], r["profile"])]
                          for q, r in s["continuum_by_quantity"].items()], []))
         s["outputs"]["cost_png"] = os.path.join(out, "cost.png")
