@@ -522,7 +522,8 @@ def draw_figures(args, st, s, out, bins_csv, atoms, bridges):
                  "--out", os.path.join(out, "trend.png")])
     s["outputs"]["trend_png"] = os.path.join(out, "trend.png")
     fb = ["fig2b", "--geometry", st.geometry, "--bridges"] + list(bridges) + ["--atoms"] + list(atoms) + \
-        ["--slit-mm", "%g" % (st.slit * 1e3), "--label", st.label, "--out", os.path.join(out, "fig2b.png")]
+        ["--slit-mm", "%g" % (st.slit * 1e3), "--label", "%s, last snapshot of %s" % (st.label, when),
+         "--out", os.path.join(out, "fig2b.png")]
     if args.bridge_columns:
         fb += ["--bridge-columns", args.bridge_columns]
     figures.run(fb)
