@@ -214,8 +214,11 @@ def main(argv=None):
         for key in ("geometry", "slit", "dt", "shear_per_step", "fix_id", "atoms_dump", "bridges_dump",
                     "first_shear_step", "first_snapshot_at_rest", "preshear"):
             check(key in rs, "run.json lacks " + key)
-        check(rs["first_shear_step"] == steps[0],
-              f"run.json first_shear_step {rs['first_shear_step']} != first thermo step {steps[0]}")
+        if variables.get("from") != "continue":  # a continued run starts at its restart's step
+            check(rs["first_shear_step"] == steps[0],
+                  f"run.json first_shear_step {rs['first_shear_step']} != first thermo step {steps[0]}")
+        else:
+            check(rs["first_shear_step"] <= steps[0], "run.json first_shear_step after the continued run's start")
         check(rs["fix_id"] == "liquid", "run.json fix_id")
         dt_log = [float(l.split()[1]) for l in log_text.splitlines() if l.startswith("timestep ")]
         if rs["geometry"] == "linear":
