@@ -305,3 +305,11 @@ def test_every_option_shows_its_default():
     """Issue 10: help texts with defaults (ArgumentDefaultsHelpFormatter)."""
     text = pipeline.build_parser().format_help()
     assert "(default: 2.5)" in text and "(default: 3.0)" in text and "(default: 5)" in text
+
+
+def test_progress_falls_back_silently_without_tqdm(capsys):
+    """Long fits iterate through postutil.progress_iter: the same items with or without tqdm."""
+    import postutil
+    assert list(postutil.progress_iter([1, 2, 3], "fits", True)) == [1, 2, 3]
+    assert list(postutil.progress_iter([1, 2, 3], "fits", False)) == [1, 2, 3]
+    assert capsys.readouterr().out == ""
