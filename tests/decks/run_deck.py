@@ -228,7 +228,8 @@ def main(argv=None):
         else:
             check(abs(rs["shear_per_step"] - rs["dt"] / rs["period"]) < 1e-9 * rs["dt"] / rs["period"],
                   "run.json shear_per_step != dt / period")
-        check(rs["first_snapshot_at_rest"] == (rs["preshear"] == 0), "run.json first_snapshot_at_rest")
+        at_rest = rs["preshear"] == 0 or rs.get("preshear_mode") == "none"
+        check(rs["first_snapshot_at_rest"] == at_rest, "run.json first_snapshot_at_rest")
         if dt_log:
             check(abs(dt_log[-1] - rs["dt"]) < 1e-9 * rs["dt"], "run.json dt != the deck's timestep")
 
