@@ -58,7 +58,7 @@ add_test(NAME deck_pipeline_linear
 
 # The wet pre-shear (-var preshear_mode wet, the default) removes the bridge-count
 # transient: from the first test's packing, the growth of the bridge count over the
-# measured shear after 3 mm of wet pre-shear against that without (about 3 % vs 30 %).
+# measured shear after 3 mm of wet pre-shear against that without (measured: 3 % vs 29 %).
 add_test(NAME deck_preshear_linear
   COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_preshear.py
           --exe $<TARGET_FILE:liggghts-liquid> --mpiexec ${MPIEXEC_EXECUTABLE} --np 2
