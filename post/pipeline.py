@@ -448,7 +448,7 @@ def run_pipeline(args):
     if src is None:
         notes.append("no liquid file and no log: liquid conservation not checked")
     else:
-        summary["conservation"] = liquid_conservation(src, st.fix_id)
+        summary["conservation"] = liquid_conservation(src, st.fix_id, rs.get("first_shear_step"))
 
     # 6. figures (drawing only, from the tables above)
     if not args.no_figures:

@@ -190,14 +190,19 @@ def liquid_series(path, fix_id=None):
     return out, fix_id, form
 
 
-def liquid_conservation(path, fix_id=None):
+def liquid_conservation(path, fix_id=None, from_step=None):
     """Conservation numbers of fix liquid/bridge from its file, liquid.log or a log.
 
-    Returns a dict with fix_id, source, form, rows, total_first, total_last,
-    relative_change_total, max_abs_relative_change (max |balance|),
-    final_relative_change and, where the file has them, bridges_first/_last/_max.
+    Rows before ``from_step`` (e.g. run.json's first_shear_step: a pre-shear's rows in
+    the fix's file) are left out when later rows exist. Returns a dict with fix_id,
+    source, form, rows, total_first, total_last, relative_change_total,
+    max_abs_relative_change (max |balance|), final_relative_change and, where the file
+    has them, bridges_first/_last/_max.
     """
     d, fix_id, form = liquid_series(path, fix_id)
+    if from_step is not None and "step" in d and np.any(d["step"] >= from_step):
+        keep = d["step"] >= from_step
+        d = {k: v[keep] for k, v in d.items()}
     tot, rel = d["total_liquid"], d["balance"]
     out = {"fix_id": fix_id, "source": path, "form": form, "rows": int(len(tot)),
            "total_first": float(tot[0]), "total_last": float(tot[-1]),

@@ -177,6 +177,9 @@ def test_fix_file_is_read_by_column_name(tmp_path):
     assert c["max_abs_relative_change"] == 4e-16 and c["final_relative_change"] == -4e-16
     assert c["relative_change_total"] == pytest.approx(-4e-16, rel=1e-3)
     assert (c["bridges_first"], c["bridges_last"], c["bridges_max"]) == (9800, 13800, 13800)
+    # rows before the measured shear (a pre-shear) are left out with from_step
+    c = runinfo.liquid_conservation(str(path), from_step=2000)
+    assert c["rows"] == 2 and c["bridges_first"] == 11000
     bad = tmp_path / "bad.txt"
     bad.write_text("# step time bridges\n1 0 5\n")
     with pytest.raises(runinfo.PostError, match="no column total_liquid"):
