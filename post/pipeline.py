@@ -448,7 +448,7 @@ def run_pipeline(args):
     if src is None:
         notes.append("no liquid file and no log: liquid conservation not checked")
     else:
-        summary["conservation"] = liquid_conservation(src, st.fix_id)
+        summary["conservation"] = liquid_conservation(src, st.fix_id, rs.get("first_shear_step"))
 
     # 6. figures (drawing only, from the tables above)
     if not args.no_figures:
@@ -488,7 +488,8 @@ def draw_figures(args, st, s, out, bins_csv, atoms, bridges):
     when = last_w.get("shear_text") or "window %d" % last_w["index"]
     label = "%s, %s" % (st.label, when)
     if c:
-        figures.run(["cost", "--out", os.path.join(out, "cost.png"), "--title", st.label] +
+        figures.run(["cost", "--out", os.path.join(out, "cost.png"), "--title",
+                     "%s: cost of the fit of C, windows up to %s" % (st.label, when)] +
                     sum([["--profile", "%s=%s" % (QUANTITY_WORDS[q], r["profile"])]
                          for q, r in s["continuum_by_quantity"].items()], []))
         s["outputs"]["cost_png"] = os.path.join(out, "cost.png")
@@ -521,7 +522,8 @@ def draw_figures(args, st, s, out, bins_csv, atoms, bridges):
                  "--out", os.path.join(out, "trend.png")])
     s["outputs"]["trend_png"] = os.path.join(out, "trend.png")
     fb = ["fig2b", "--geometry", st.geometry, "--bridges"] + list(bridges) + ["--atoms"] + list(atoms) + \
-        ["--slit-mm", "%g" % (st.slit * 1e3), "--label", st.label, "--out", os.path.join(out, "fig2b.png")]
+        ["--slit-mm", "%g" % (st.slit * 1e3), "--label", "%s, last snapshot of %s" % (st.label, when),
+         "--out", os.path.join(out, "fig2b.png")]
     if args.bridge_columns:
         fb += ["--bridge-columns", args.bridge_columns]
     figures.run(fb)

@@ -214,8 +214,11 @@ def main(argv=None):
         for key in ("geometry", "slit", "dt", "shear_per_step", "fix_id", "atoms_dump", "bridges_dump",
                     "first_shear_step", "first_snapshot_at_rest", "preshear"):
             check(key in rs, "run.json lacks " + key)
-        check(rs["first_shear_step"] == steps[0],
-              f"run.json first_shear_step {rs['first_shear_step']} != first thermo step {steps[0]}")
+        if variables.get("from") != "continue":  # a continued run starts at its restart's step
+            check(rs["first_shear_step"] == steps[0],
+                  f"run.json first_shear_step {rs['first_shear_step']} != first thermo step {steps[0]}")
+        else:
+            check(rs["first_shear_step"] <= steps[0], "run.json first_shear_step after the continued run's start")
         check(rs["fix_id"] == "liquid", "run.json fix_id")
         dt_log = [float(l.split()[1]) for l in log_text.splitlines() if l.startswith("timestep ")]
         if rs["geometry"] == "linear":
@@ -225,7 +228,8 @@ def main(argv=None):
         else:
             check(abs(rs["shear_per_step"] - rs["dt"] / rs["period"]) < 1e-9 * rs["dt"] / rs["period"],
                   "run.json shear_per_step != dt / period")
-        check(rs["first_snapshot_at_rest"] == (rs["preshear"] == 0), "run.json first_snapshot_at_rest")
+        at_rest = rs["preshear"] == 0 or rs.get("preshear_mode") == "none"
+        check(rs["first_snapshot_at_rest"] == at_rest, "run.json first_snapshot_at_rest")
         if dt_log:
             check(abs(dt_log[-1] - rs["dt"]) < 1e-9 * rs["dt"], "run.json dt != the deck's timestep")
 

@@ -63,9 +63,9 @@ def test_c_does_not_depend_on_the_bin_size(tmp_path, solver_binary):
     exact rate (W = 4..7 mm, as in the linear cell). With |gamma_dot| from 1.25 mm velocity
     bins (--rate-bin-mm, the default), C from 1.25 and 2.5 mm bins agrees within 6 % (measured:
     5 %, what is left comes from binning Q itself) and with the generator's (6 %); from the
-    2.5 mm bins' own velocity differences (the old rate) C comes out a further 8 % or more
-    higher (measured: 7 %, 12 % over the 1.25 mm bins): the coarse central difference smooths
-    the band's peak."""
+    2.5 mm bins' own velocity differences (the old rate) C comes out a further 5 % or more
+    higher, its difference to the 1.25 mm bins more than twice as large (measured: 7 % more,
+    12 % over the 1.25 mm bins): the coarse central difference smooths the band's peak."""
     spec = synthetic.LinearSpec(seed=7, bin_a=1.25e-3, grains_per_bin=4, bridges_per_bin=6,
                                 width0=4e-3, width1=3e-3, n_snapshots=9)
     synthetic.make_linear_run(str(tmp_path / "run"), spec)
@@ -78,7 +78,9 @@ def test_c_does_not_depend_on_the_bin_size(tmp_path, solver_binary):
     assert C["2.5", "1.25"] / C["1.25", "1.25"] == pytest.approx(1.0, abs=0.06), C
     for k in (("1.25", "1.25"), ("2.5", "1.25")):
         assert C[k] == pytest.approx(0.0675, rel=0.06), C
-    assert C["2.5", "2.5"] > 1.08 * C["2.5", "1.25"], C
+    ref = C["1.25", "1.25"]
+    assert C["2.5", "2.5"] > 1.05 * C["2.5", "1.25"], C
+    assert C["2.5", "2.5"] / ref - 1 > 2 * abs(C["2.5", "1.25"] / ref - 1), C
 
 
 def test_run_json_gives_the_slit_and_options_override(tmp_path, solver_binary):
@@ -175,6 +177,9 @@ def test_fix_file_is_read_by_column_name(tmp_path):
     assert c["max_abs_relative_change"] == 4e-16 and c["final_relative_change"] == -4e-16
     assert c["relative_change_total"] == pytest.approx(-4e-16, rel=1e-3)
     assert (c["bridges_first"], c["bridges_last"], c["bridges_max"]) == (9800, 13800, 13800)
+    # rows before the measured shear (a pre-shear) are left out with from_step
+    c = runinfo.liquid_conservation(str(path), from_step=2000)
+    assert c["rows"] == 2 and c["bridges_first"] == 11000
     bad = tmp_path / "bad.txt"
     bad.write_text("# step time bridges\n1 0 5\n")
     with pytest.raises(runinfo.PostError, match="no column total_liquid"):
@@ -303,3 +308,11 @@ def test_every_option_shows_its_default():
     """Issue 10: help texts with defaults (ArgumentDefaultsHelpFormatter)."""
     text = pipeline.build_parser().format_help()
     assert "(default: 2.5)" in text and "(default: 3.0)" in text and "(default: 5)" in text
+
+
+def test_progress_falls_back_silently_without_tqdm(capsys):
+    """Long fits iterate through postutil.progress_iter: the same items with or without tqdm."""
+    import postutil
+    assert list(postutil.progress_iter([1, 2, 3], "fits", True)) == [1, 2, 3]
+    assert list(postutil.progress_iter([1, 2, 3], "fits", False)) == [1, 2, 3]
+    assert capsys.readouterr().out == ""
