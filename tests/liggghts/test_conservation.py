@@ -1,9 +1,11 @@
 """Issue 3: liquid is conserved exactly while a dense wet packing is sheared,
 on 1, 2 and 4 ranks, through a restart, and in a box so small that grains
 meet periodic images of their neighbours; 1- and 2-rank runs agree."""
+from pathlib import Path
+
 import pytest
 
-from harness import run_deck
+from harness import DECKS, read_local_dump, run_deck, write_deck
 
 SHEAR = {"nsteps": 50000, "wall_speed": 1.0, "content": 0.001, "thermo_every": 2000}
 TOLERANCE = 1e-12  # relative change of total liquid
@@ -73,3 +75,95 @@ def test_small_periodic_box_conserves_liquid(nprocs):
     run = run_deck("wet_shear.in", nprocs, dict(SHEAR, lx=3, ly=3, nsteps=20000))
     assert_conserved(run)
     assert run.last("f_liquid[5]") > 50
+
+
+# --- bridge by bridge (issue 13) ---------------------------------------------
+# A short sheared run, dumped bridge by bridge (compute liquid/bridge/local:
+# tag_i tag_j x y z volume gap pressure force) at its last step.
+SHORT = {"wall_speed": 1.0, "thermo_every": 50, "content": 0.001}
+N_FIRST = 2000
+BRIDGE_DUMP = ('compute br all liquid/bridge/local\n'
+               'dump bridges all local {every} ${{dumpdir}}/continued_{n}.dump c_br[1] c_br[2] '
+               'c_br[3] c_br[4] c_br[5] c_br[6] c_br[7] c_br[8] c_br[9]\n'
+               'dump_modify bridges format "%.0f %.0f %.15e %.15e %.15e %.15e %.15e %.15e %.15e"\n')
+
+
+def bridges_at_end(path):
+    step, rows = read_local_dump(path)[-1]
+    return step, {(int(min(r[0], r[1])), int(max(r[0], r[1]))): r for r in rows}
+
+
+_uninterrupted, _first = {}, {}
+
+
+def uninterrupted(nprocs, n_continue):
+    key = (nprocs, n_continue)
+    if key not in _uninterrupted:
+        run = run_deck("wet_shear.in", nprocs, dict(SHORT, nsteps=N_FIRST + n_continue))
+        assert run.returncode == 0, run.output[-3000:]
+        _uninterrupted[key] = run, bridges_at_end(Path(run.workdir) / "bridges.dump")
+    return _uninterrupted[key]
+
+
+def first_part(nprocs):
+    if nprocs not in _first:
+        _first[nprocs] = run_deck("wet_shear.in", nprocs, dict(SHORT, nsteps=N_FIRST))
+        assert _first[nprocs].returncode == 0, _first[nprocs].output[-3000:]
+    return _first[nprocs]
+
+
+def assert_same_bridges(a, b, rel):
+    (step_a, ba), (step_b, bb) = a, b
+    assert step_a == step_b
+    assert set(ba) == set(bb), (sorted(set(ba) - set(bb))[:10], sorted(set(bb) - set(ba))[:10])
+    assert len(ba) > 500
+    worst = max(abs(ba[k][5] - bb[k][5]) / ba[k][5] for k in ba)
+    assert worst <= rel, worst
+    return worst
+
+
+# (ranks writing, ranks reading, steps continued, volume tolerance, the
+# counter that must have grown in the window)
+RESTART_CASES = [(1, 1, 100, 1e-10, "f_liquid[6]"), (1, 1, 300, 1e-6, "f_liquid[5]"),
+                 (2, 2, 300, 1e-6, "f_liquid[5]"), (2, 1, 300, 1e-6, "f_liquid[5]")]
+
+
+@pytest.mark.parametrize("written,read,n_continue,rel,counter", RESTART_CASES)
+def test_restart_continues_bridge_by_bridge(written, read, n_continue, rel, counter):
+    # The continued run must be the uninterrupted one: the same bridges, the
+    # same ruptures and formations, the same volumes. LIGGGHTS' own restart
+    # is not bit-exact (the dry deck with the system liggghts differs by 1e-5
+    # in kinetic energy 500 steps after a restart; here the gaps differ by
+    # ~1e-10 m after 100 steps), and the chaotic shear flow amplifies that.
+    # Bridges that only form keep their volumes exactly (100 steps: within
+    # 1e-10, with formations in the window); a rupture shares its liquid by
+    # the contact geometry, so after the ruptures of 300 steps the volumes
+    # agree to the geometry's ~3e-7 (bound 1e-6).
+    first = first_part(written)
+    text = (DECKS / "wet_shear_restart.in").read_text()
+    assert "run             ${nsteps}" in text
+    text = text.replace("run             ${nsteps}",
+                        BRIDGE_DUMP.format(every=N_FIRST + n_continue, n=n_continue) + "run ${nsteps}")
+    path = Path(first.workdir) / f"continue_{n_continue}_on_{read}.in"
+    path.write_text(text)
+    second = run_deck(str(path), read, {"nsteps": n_continue, "wall_speed": 1.0, "thermo_every": 50},
+                      workdir=first.workdir)
+    assert second.returncode == 0, second.output[-3000:]
+    reference, reference_bridges = uninterrupted(written, n_continue)
+    assert_same_bridges(reference_bridges,
+                        bridges_at_end(Path(first.workdir) / f"continued_{n_continue}.dump"), rel)
+    for name in ("f_liquid[4]", "f_liquid[5]", "f_liquid[6]"):
+        assert second.last(name) == reference.last(name), name
+    assert second.last("f_liquid[1]") == pytest.approx(reference.last("f_liquid[1]"), rel=1e-14)
+    # the window saw events, else the comparison would be trivial
+    assert second.last(counter) > first.last(counter)
+
+
+def test_one_and_two_ranks_agree_bridge_by_bridge():
+    # After 2300 sheared steps with about 180 ruptures, 1 and 2 ranks hold the
+    # same bridges; their volumes differ only by the round-off of a different
+    # summation order (measured 1e-11).
+    one, two = uninterrupted(1, 300), uninterrupted(2, 300)
+    assert one[0].last("f_liquid[5]") == two[0].last("f_liquid[5]") > 50
+    assert one[0].last("f_liquid[6]") == two[0].last("f_liquid[6]")
+    assert_same_bridges(one[1], two[1], 1e-9)
