@@ -135,3 +135,74 @@ def test_suction_model_gives_one_pressure_and_conserves(nprocs):
         assert r[7] == pytest.approx(P, rel=1e-9)
     for r in run.thermo:
         assert abs(r["f_liquid[7]"]) < 1e-12
+
+
+# --- M1 against independent references (issue 13) ---------------------------
+
+@pytest.mark.parametrize("r2", [0.00085, 0.0007])
+def test_suction_two_touching_grains_take_the_calculators_contact_pressure(r2, tmp_path):
+    # One bridge holds all the liquid: its pressure is the Young-Laplace
+    # pressure of the total volume at s = 0 (liquid-bridge-calc), and no
+    # liquid stays as film.
+    from harness import DECKS, write_deck
+    theta, volume, r1 = 20.0, 1e-10, 0.00085
+    text = (DECKS / "two_grains.in").read_text()
+    for old, new in [("initial_volume ${volume}", "initial_volume ${volume} model suction"),
+                     ("f_liquid[4] f_liquid[1] f_liquid[5]",
+                      "f_liquid[4] f_liquid[1] f_liquid[5] f_liquid[8] f_liquid[3]")]:
+        assert old in text
+        text = text.replace(old, new)
+    run = run_deck(write_deck(text, tmp_path), 1, {"nsteps": 0, "r2": r2, "theta": theta,
+                                                    "volume": volume}, workdir=str(tmp_path))
+    assert run.returncode == 0, run.output[-3000:]
+    row = run.thermo[0]
+    assert row["v_gap"] < 0.0 and row["f_liquid[4]"] == 1.0
+    expected = calculator([(r1, r2, volume, 0.0, theta, GAMMA)])[0]["pressure_laplace"]
+    assert expected < 0.0
+    assert row["f_liquid[8]"] == pytest.approx(expected, rel=1e-6)
+    assert abs(row["f_liquid[3]"]) <= 1e-9 * volume  # film share about 0
+    assert row["f_liquid[1]"] == pytest.approx(volume, rel=1e-14)
+
+
+def independent_volumes(rows, radius, theta, P):
+    """V_i with pressure_laplace(V_i, s_i) = P, by bisection in V over
+    liquid-bridge-calc (one call per iteration for all bridges)."""
+    lo = [0.5 * r[5] for r in rows]
+    hi = [2.0 * r[5] for r in rows]
+    for _ in range(28):  # a factor 4 halved in log 28 times: 5e-9 relative
+        mid = [math.sqrt(a * b) for a, b in zip(lo, hi)]
+        out = calculator([(radius[int(r[0])], radius[int(r[1])], v, r[6], theta, GAMMA)
+                          for r, v in zip(rows, mid)])
+        for k, o in enumerate(out):
+            # suction falls as the volume grows (stable branch); 0 = no bridge
+            if o["pressure_laplace"] != 0.0 and o["pressure_laplace"] < P:
+                lo[k] = mid[k]
+            else:
+                hi[k] = mid[k]
+    return [math.sqrt(a * b) for a, b in zip(lo, hi)]
+
+
+def test_suction_packing_pressure_passes_an_independent_root_check(tmp_path):
+    # The fix's P must make the Young-Laplace volumes of all dumped bridges
+    # (found here independently, from their gaps, by bisection over the
+    # calculator) plus the films add up to the total liquid; the film share
+    # stays small.
+    from harness import DECKS, write_deck
+    text = (DECKS / "wet_shear.in").read_text()
+    text = text.replace("run             ${nsteps}",
+                        "dump grains all custom ${nsteps} ${dumpdir}/grains.dump id radius\n"
+                        "run             ${nsteps}")
+    run = run_deck(write_deck(text, tmp_path), 1,
+                   {"model": "suction", "nsteps": 1000, "wall_speed": 1.0, "content": 0.002,
+                    "thermo_every": 500, "every": 10}, workdir=str(tmp_path))
+    assert run.returncode == 0, run.output[-3000:]
+    rows = read_local_dump(Path(run.workdir) / "bridges.dump")[-1][1]
+    grains = read_local_dump(Path(run.workdir) / "grains.dump")[-1][1]
+    radius = {int(g[0]): g[1] for g in grains}
+    P, total, films = run.last("f_liquid[8]"), run.last("f_liquid[1]"), run.last("f_liquid[3]")
+    assert P < 0.0 and len(rows) > 300
+    volumes = independent_volumes(rows, radius, 10.0, P)
+    for r, v in zip(rows, volumes):
+        assert v == pytest.approx(r[5], rel=1e-5)
+    assert sum(volumes) + films == pytest.approx(total, rel=1e-5)
+    assert 0.0 <= films < 0.02 * total
