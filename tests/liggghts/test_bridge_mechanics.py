@@ -206,3 +206,111 @@ def test_suction_packing_pressure_passes_an_independent_root_check(tmp_path):
         assert v == pytest.approx(r[5], rel=1e-5)
     assert sum(volumes) + films == pytest.approx(total, rel=1e-5)
     assert 0.0 <= films < 0.02 * total
+
+
+# --- formation from bridges and film flow, hand computed (issue 13) ---------
+# Three equal grains on a line: A and B touch from the start (one bridge of
+# V0), C is dry and meets B at about step 200. All three move prescribed
+# (fix move), so the gaps are known.
+THREE_GRAINS = """atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+units si
+region box block -0.004 0.008 -0.004 0.004 -0.004 0.004 units box
+create_box 1 box
+neighbor 0.0002 bin
+neigh_modify delay 0
+fix m1 all property/global youngsModulus peratomtype 5.e6
+fix m2 all property/global poissonsRatio peratomtype 0.45
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+fix m5 all property/global surfaceTension scalar 0.05
+fix m6 all property/global contactAngle peratomtype 20
+pair_style gran model hertz tangential history cohesion liquid/bridge
+pair_coeff * *
+timestep 1e-6
+create_atoms 1 single 0 0 0 units box
+create_atoms 1 single 0.0016999 0 0 units box
+create_atoms 1 single 0.003402 0 0 units box
+set group all density 2500 diameter 0.0017
+group held id 1 2
+group moving id 3
+fix liquid all liquid/bridge initial_volume 2e-11 formation_volume ${vf} mu ${mu}
+fix hold held move linear 0 0 0
+fix push moving move linear -0.01 0 0
+compute br all liquid/bridge/local
+dump bridges all local 1 ${dumpdir}/bridges.dump c_br[1] c_br[2] c_br[3] c_br[4] c_br[5] c_br[6] c_br[7] c_br[8] c_br[9]
+dump_modify bridges format "%.0f %.0f %.15e %.15e %.15e %.15e %.15e %.15e %.15e"
+thermo_style custom step f_liquid[1] f_liquid[4] f_liquid[6]
+thermo_modify format float %.15e
+thermo 10
+run ${nsteps}
+"""
+V0, R3 = 2e-11, 0.00085
+
+
+def formation_snapshot(run):
+    """The first dumped step with two bridges, as {(i, j): row}."""
+    for step, rows in read_local_dump(Path(run.workdir) / "bridges.dump"):
+        if len(rows) == 2:
+            return step, {(int(min(r[0], r[1])), int(max(r[0], r[1]))): r for r in rows}
+    raise AssertionError("no second bridge formed")
+
+
+@pytest.mark.parametrize("vf,share", [(8e-12, 0.2), (4e-11, 0.25)])
+def test_formation_draws_from_the_grains_bridges_with_the_quarter_cap(vf, share, tmp_path):
+    # B has no film: its half of the new bridge, Vf/2, comes from its bridge
+    # A-B, at most a quarter of it per step; the dry grain C gives nothing.
+    # Vf = 8e-12: B gives 4e-12 = 0.2 V0; Vf = 4e-11: B would give 2e-11 but
+    # gives 0.25 V0 = 5e-12 (the cap).
+    from harness import write_deck
+    run = run_deck(write_deck(THREE_GRAINS, tmp_path), 1, {"vf": vf, "mu": 0.0, "nsteps": 300},
+                   workdir=str(tmp_path))
+    assert run.returncode == 0, run.output[-3000:]
+    step, bridges = formation_snapshot(run)
+    assert 150 < step < 300
+    assert bridges[(2, 3)][5] == pytest.approx(share * V0, rel=1e-12)
+    assert bridges[(1, 2)][5] == pytest.approx((1.0 - share) * V0, rel=1e-12)
+    assert run.last("f_liquid[6]") == 1.0
+    for r in run.thermo:
+        assert r["f_liquid[1]"] == pytest.approx(V0, rel=1e-14)
+
+
+def test_film_flow_rate_on_two_bridges(tmp_path):
+    # In the step it forms, the small bridge B-C (0.2 V0) and A-B (0.8 V0)
+    # share grain B; film flow moves dV = mu dt (P_AB - P_BC) into B-C, the
+    # pressures being the Young-Laplace ones at the dumped gaps (calculator).
+    from harness import write_deck
+    mu, dt = 1e-10, 1e-6
+    run = run_deck(write_deck(THREE_GRAINS, tmp_path), 1, {"vf": 8e-12, "mu": mu, "nsteps": 300},
+                   workdir=str(tmp_path))
+    assert run.returncode == 0, run.output[-3000:]
+    step, bridges = formation_snapshot(run)
+    ab, bc = bridges[(1, 2)], bridges[(2, 3)]
+    P_ab, P_bc = (calculator([(R3, R3, v, row[6], 20.0, GAMMA)])[0]["pressure_laplace"]
+                  for v, row in ((0.8 * V0, ab), (0.2 * V0, bc)))
+    dV = mu * dt * (P_ab - P_bc)
+    assert dV > 1e-4 * V0  # a visible flow, into the smaller (more suctioned) bridge
+    assert bc[5] == pytest.approx(0.2 * V0 + dV, rel=1e-9)
+    assert ab[5] == pytest.approx(0.8 * V0 - dV, rel=1e-9)
+    # and on: the next step moves liquid the same way, less as P_BC rises
+    later = {(int(min(r[0], r[1])), int(max(r[0], r[1]))): r
+             for s, rows in read_local_dump(Path(run.workdir) / "bridges.dump") if s == step + 1
+             for r in rows}
+    assert 0.0 < later[(2, 3)][5] - bc[5] < dV
+
+
+def test_film_flow_guard_stops_a_run_that_turns_unstable(tmp_path):
+    # Stable at the start (one bridge), but the tiny new bridge B-C (5e-16
+    # m^3) makes the explicit film flow unstable: the per-step guard stops
+    # the run with the fix's ERROR instead of producing a negative volume.
+    from harness import write_deck
+    run = run_deck(write_deck(THREE_GRAINS, tmp_path), 1, {"vf": 1e-15, "mu": 3e-10, "nsteps": 300},
+                   workdir=str(tmp_path), timeout=120)
+    assert run.returncode != 0
+    errors = run.error_lines()
+    assert errors and "Fix liquid/bridge (id liquid): film flow is unstable" in errors[0], \
+        run.output[-2000:]
+    assert run.thermo[0]["f_liquid[4]"] == 1.0  # it passed the start-of-run check
