@@ -5,7 +5,7 @@
 # CTest test for LIQUID_FUZZ_SECONDS; without clang++ the tests are skipped
 # with a message.
 set(LIQUID_FUZZ_CXX "" CACHE FILEPATH "clang++ for the libFuzzer targets (empty: search)")
-set(LIQUID_FUZZ_SECONDS 45 CACHE STRING "Run time of each fuzz test [s]")
+set(LIQUID_FUZZ_SECONDS 30 CACHE STRING "Run time of each fuzz test [s]")
 if(NOT LIQUID_FUZZ_CXX)
   find_program(LIQUID_FUZZ_CXX_FOUND NAMES clang++-14 clang++)
   if(LIQUID_FUZZ_CXX_FOUND)

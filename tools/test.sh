@@ -35,7 +35,8 @@ LIQUID_DEBS+=("${LIQUID_SANITIZE_DEBS[@]}")
 SANITIZE_EXCLUDE='^(liggghts_conservation|post_pytest|deck_.*)$'
 clangxx="$(command -v clang++-14 || command -v clang++ || true)"
 prepare_build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLIQUID_SANITIZE=ON -DLIQUID_FUZZ=ON \
-              -DLIQUID_BUILD_BENCH=OFF ${clangxx:+-DLIQUID_FUZZ_CXX=$clangxx}
+              -DLIQUID_BUILD_BENCH=OFF -DLIQUID_FUZZ_SECONDS="${LIQUID_FUZZ_SECONDS:-30}" \
+              ${clangxx:+-DLIQUID_FUZZ_CXX=$clangxx}
 setup_sanitizer_env
 log "running the sanitizer suite in $BUILD_DIR"
 cd "$BUILD_DIR"

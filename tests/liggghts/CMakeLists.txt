@@ -7,6 +7,15 @@ set(LIGGGHTS_TEST_ENV
   SYSTEM_LIGGGHTS=${SYSTEM_LIGGGHTS}
   MPIEXEC=${MPIEXEC_EXECUTABLE}
   PYTHONDONTWRITEBYTECODE=1)
+# Sanitizer build (tools/test.sh --sanitize): ASan and UBSan stop a deck at
+# the first report. LeakSanitizer is off for decks: Open MPI's plugins and the
+# uninstrumented LIGGGHTS library leave allocations whose stacks LSan cannot
+# unwind (unknown modules), so no suppression can tell them from ours; the
+# leaks of a deck are judged by valgrind_chain_deck instead (doc/testing.md).
+if(LIQUID_SANITIZE)
+  list(APPEND LIGGGHTS_TEST_ENV
+    "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:detect_odr_violation=0:exitcode=86")
+endif()
 
 foreach(name foundation bridge_mechanics bad_input conservation)
   add_test(NAME liggghts_${name}
