@@ -54,6 +54,7 @@ def main():
     ap.add_argument("--steps", type=int, default=1000)
     ap.add_argument("--lx", type=int, default=12)
     ap.add_argument("--ly", type=int, default=12)
+    ap.add_argument("--skin", type=float, default=2e-5, help="neighbor skin [m] (deck: 2e-4)")
     ap.add_argument("--lost-index", type=int, default=0,
                     help="vector entry of the fix counting bridges lost to rebuilds (0: none)")
     args = ap.parse_args()
@@ -62,6 +63,9 @@ def main():
     if args.lost_index:
         columns += f" f_liquid[{args.lost_index}]"
     deck = re.sub(r"thermo_style.*\n", f"thermo_style custom step atoms {columns}\n", deck)
+    # a thin skin: the lists are rebuilt every few steps (--skin)
+    assert "neighbor        0.0002 bin" in deck
+    deck = deck.replace("neighbor        0.0002 bin", f"neighbor        {args.skin} bin")
     deck = deck.replace("run             ${nsteps}",
                         f"variable k loop {args.runs}\nlabel soak\nrun ${{nsteps}}\n"
                         "next k\njump SELF soak")
@@ -95,7 +99,7 @@ def main():
         print(f"FAIL: exit {proc.returncode}")
         return 1
     rows = parse_thermo(output)
-    atoms = rows[0]["atoms"]
+    atoms = rows[0]["Atoms"]
     memory = [float(m) for m in re.findall(r"Memory usage per processor = ([0-9.]+) Mbytes", output)]
     builds = sum(int(m) for m in re.findall(r"Neighbor list builds = (\d+)", output))
     worst = max(abs(r["f_liquid[7]"]) for r in rows)
