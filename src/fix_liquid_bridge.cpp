@@ -32,6 +32,7 @@
 #include "pair_gran.h"
 #include "update.h"
 
+#include "capillary/liquid_balance.h"
 #include "private_access.h"
 
 using namespace LAMMPS_NS;
@@ -185,6 +186,10 @@ FixLiquidBridge::FixLiquidBridge(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, n
   restart_peratom = 1;
   comm_forward = kEventStride;
   create_attribute = 1;  // set_arrays() for grains created later
+  // ... but not for every grain at this fix's first setup (Modify::setup
+  // does that for a new fix): the films are set up by initialise_bridges()
+  // or taken from the fix this one replaces.
+  just_created = 0;
 
   grow_arrays(atom->nmax);
   atom->add_callback(0);
@@ -533,7 +538,7 @@ double FixLiquidBridge::required_contact_distance_factor() {
   // LIGGGHTS keeps a pair's history at a neighbour-list rebuild only while
   // its gap is inside the reach, and a bridge may have stretched by up to a
   // skin since this fix last looked at it: keep a margin of one skin.
-  covered_gap_factor_ = (1.05 * s_c + neighbor->skin) / (2.0 * rmin);
+  covered_gap_factor_ = capillary::required_reach_factor(s_c, neighbor->skin, rmin);
   return 1.0 + covered_gap_factor_;
 }
 
@@ -678,6 +683,12 @@ void FixLiquidBridge::post_run() {
   if (!initialized_ || !pair_) return;
   measure_before_rebuild();  // grains may be deleted before the next run
   for (int i = 0; i < atom->nlocal; ++i) history_tag_[i] = atom->tag[i];
+  // Store the contact history with the grains now, while the neighbour list
+  // is valid. Else LIGGGHTS copies it from the list at the next run's setup,
+  // after commands between runs (displace_atoms, create_atoms) may have
+  // moved grains between processors or reordered them, so that the list's
+  // indices point at other grains.
+  if (FixContactHistory* history = pair_->get_fix_history()) history->pre_exchange();
 }
 
 // Every rebuild step, before LIGGGHTS' exchange (which drops the grains that
@@ -822,7 +833,8 @@ void FixLiquidBridge::reconcile_after_rebuild() {
       restored.emplace(c.i, tag[c.j]);
       if (c.j_owned) restored.emplace(c.j, tag[c.i]);
     });
-    double counts_local[2] = {0.0, 0.0}, counts[2];  // lost bridges, dropped liquid
+    double dropped_local = 0.0;
+    std::vector<int> partners_local;  // of the dropped bridge ends
     for (int i = 0; i < nlocal; ++i) {
       if (partner_count[i] <= list_count[i]) continue;
       for (int k = 0; k < history->n_partner(i); ++k) {
@@ -830,13 +842,27 @@ void FixLiquidBridge::reconcile_after_rebuild() {
         const int partner = history->partner(i, k);
         if (V <= 0.0 || restored.count({i, partner})) continue;
         film_[i] += 0.5 * V;
-        counts_local[1] += 0.5 * V;
-        if (partner > 0 && atom->map(partner) >= 0) counts_local[0] += 0.5;
+        dropped_local += 0.5 * V;
+        partners_local.push_back(partner);
       }
     }
-    MPI_Allreduce(counts_local, counts, 2, MPI_DOUBLE, MPI_SUM, world);
-    lost_bridges_ += counts[0];
-    dropped_liquid = counts[1];
+    MPI_Allreduce(&dropped_local, &dropped_liquid, 1, MPI_DOUBLE, MPI_SUM, world);
+    // A dropped bridge whose partner still exists (anywhere) is a lost
+    // bridge, each end counting half; one with a partner gone is not.
+    int n_local = static_cast<int>(partners_local.size());
+    std::vector<int> counts(comm->nprocs), offsets(comm->nprocs, 0);
+    MPI_Allgather(&n_local, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+    for (int p = 1; p < comm->nprocs; ++p) offsets[p] = offsets[p - 1] + counts[p - 1];
+    const int n_all = offsets.back() + counts.back();
+    std::vector<int> partners_all(n_all), exists_local(n_all, 0), exists(n_all, 0);
+    MPI_Allgatherv(partners_local.data(), n_local, MPI_INT, partners_all.data(), counts.data(),
+                   offsets.data(), MPI_INT, world);
+    for (int k = 0; k < n_all; ++k) {
+      const int m = partners_all[k] > 0 ? atom->map(partners_all[k]) : -1;
+      exists_local[k] = m >= 0 && m < nlocal;
+    }
+    MPI_Allreduce(exists_local.data(), exists.data(), n_all, MPI_INT, MPI_MAX, world);
+    lost_bridges_ += 0.5 * std::count(exists.begin(), exists.end(), 1);
   }
   // What the rebuilt list holds must be what the grains carried minus what
   // became film just now: anything else is liquid LIGGGHTS changed unseen.
@@ -846,9 +872,10 @@ void FixLiquidBridge::reconcile_after_rebuild() {
     char msg[512];
     snprintf(msg, sizeof msg,
              "the contact history holds %.15g m^3 of bridge liquid after LIGGGHTS' neighbour "
-             "list rebuild, the grains carried %.15g m^3 into it (%.15g m^3 became film); "
-             "liquid would be lost (is a grain in contact with two periodic images of "
-             "another? the box must be wider than two neighbour reaches)",
+             "list rebuild, but the grains carried %.15g m^3 into it (%.15g m^3 of it became "
+             "film): LIGGGHTS rebuilt the bridges' history wrongly, and liquid would be lost "
+             "(a grain touching two periodic images of another: the box must be wider than "
+             "two neighbour reaches)",
              held, carried, dropped_liquid);
     fail_all(msg);
   }
@@ -1040,7 +1067,7 @@ void FixLiquidBridge::find_ruptures_and_contacts(double counts[2]) {
     if (c.gap > 0.0) {  // only a separated bridge can rupture
       const double Ri = radius[c.i], Rj = radius[c.j];
       const double s_c = contact_->rupture_distance(type[c.i], type[c.j], Ri, Rj, V);
-      if (s_c + skin > reach * (Ri + Rj)) report_out_of_reach(V, s_c);
+      if (!capillary::bridge_in_reach(s_c, skin, reach, Ri, Rj)) report_out_of_reach(V, s_c);
       if (c.gap >= s_c) {
         const double toward_j[3] = {-c.n[0], -c.n[1], -c.n[2]};
         record_event(c.i, toward_j, 0.5 * V);
@@ -1219,7 +1246,8 @@ void FixLiquidBridge::suction_step(bool solve) {
       if (V <= 0.0) return;
       const double s_c =
           contact_->rupture_distance(type[c.i], type[c.j], radius[c.i], radius[c.j], V);
-      if (s_c + skin > reach * (radius[c.i] + radius[c.j])) report_out_of_reach(V, s_c);
+      if (!capillary::bridge_in_reach(s_c, skin, reach, radius[c.i], radius[c.j]))
+        report_out_of_reach(V, s_c);
       if (c.gap < s_c) return;
       film_[c.i] += 0.5 * V;
       if (c.j_owned) film_[c.j] += 0.5 * V;
@@ -1259,7 +1287,8 @@ void FixLiquidBridge::suction_step(bool solve) {
     if (V > 0.0) {  // in reach until the next solve (with a skin's margin)
       const double s_c =
           contact_->rupture_distance(type[c.i], type[c.j], radius[c.i], radius[c.j], V);
-      if (s_c + skin > reach * (radius[c.i] + radius[c.j])) report_out_of_reach(V, s_c);
+      if (!capillary::bridge_in_reach(s_c, skin, reach, radius[c.i], radius[c.j]))
+        report_out_of_reach(V, s_c);
     }
     local[0] += V * c.ends();
     if (V > 0.0 && before <= 0.0) local[1] += c.ends();
@@ -1342,16 +1371,13 @@ double FixLiquidBridge::balance_reference() const {
 void FixLiquidBridge::vector_values(double* values) {
   double in_bridges = 0.0, in_films = 0.0, nbridges = 0.0, total = 0.0;
   if (pair_) total = totals(in_bridges, in_films, nbridges);
-  const double reference = balance_reference();
   values[TOTAL_LIQUID] = total;
   values[BRIDGE_LIQUID] = in_bridges;
   values[FILM_LIQUID] = in_films;
   values[BRIDGE_COUNT] = nbridges;
   values[RUPTURES] = ruptures_;
   values[FORMATIONS] = formations_;
-  // (total - initial - added + removed) / initial: 0 up to round-off.
-  values[BALANCE] =
-      reference > 0.0 ? (total - initial_total_ - added_ + removed_) / reference : 0.0;
+  values[BALANCE] = capillary::liquid_balance(total, initial_total_, added_, removed_);
   values[SUCTION_PRESSURE] = suction_pressure_;
   values[ADDED] = added_;
   values[REMOVED] = removed_;

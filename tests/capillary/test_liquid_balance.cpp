@@ -1,0 +1,47 @@
+// The balance and reach rules of fix liquid/bridge (src/capillary/liquid_balance.h).
+#include <gtest/gtest.h>
+
+#include "capillary/liquid_balance.h"
+
+namespace {
+
+TEST(LiquidBalance, ZeroWhenEverythingIsAccounted) {
+  // 1.0 at the start, 0.25 added by inserted grains, 0.5 removed with
+  // deleted ones: 0.75 left.
+  EXPECT_DOUBLE_EQ(capillary::liquid_balance(0.75, 1.0, 0.25, 0.5), 0.0);
+  EXPECT_DOUBLE_EQ(capillary::liquid_balance(1.0, 1.0, 0.0, 0.0), 0.0);
+}
+
+TEST(LiquidBalance, ShowsLiquidLostOrCreatedRelativeToTheInitial) {
+  // 0.1 missing of an initial 2.0: -0.05; 0.1 too much: +0.05.
+  EXPECT_NEAR(capillary::liquid_balance(1.9, 2.0, 0.0, 0.0), -0.05, 1e-15);
+  EXPECT_NEAR(capillary::liquid_balance(2.2, 2.0, 0.5, 0.4), 0.05, 1e-15);
+  // Liquid removed but not gone from the total counts as created.
+  EXPECT_NEAR(capillary::liquid_balance(2.0, 2.0, 0.0, 0.2), 0.1, 1e-15);
+}
+
+TEST(LiquidBalance, DryStartIsRelativeToTheAddedLiquid) {
+  EXPECT_DOUBLE_EQ(capillary::liquid_balance(3.0, 0.0, 4.0, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(capillary::liquid_balance(3.0, 0.0, 4.0, 0.0), -0.25);
+  EXPECT_DOUBLE_EQ(capillary::liquid_balance(0.0, 0.0, 0.0, 0.0), 0.0);
+}
+
+TEST(BridgeReach, NeedsTheRuptureDistancePlusOneSkin) {
+  // Reach 0.1 (R_i + R_j) = 0.2 mm for two 1 mm grains.
+  const double R = 1e-3, reach = 0.1, skin = 5e-5;
+  EXPECT_TRUE(capillary::bridge_in_reach(1.5e-4, skin, reach, R, R));
+  EXPECT_TRUE(capillary::bridge_in_reach(1.5e-4 - 1e-12, skin, reach, R, R));
+  EXPECT_FALSE(capillary::bridge_in_reach(1.5e-4 + 1e-12, skin, reach, R, R));
+  EXPECT_FALSE(capillary::bridge_in_reach(1.9e-4, skin, reach, R, R));  // in reach only without skin
+}
+
+TEST(BridgeReach, RequiredReachCoversTheLargestBridgeOfTheSmallestGrains) {
+  const double s_c = 1e-4, skin = 2e-4, r_min = 4e-4;
+  const double reach = capillary::required_reach_factor(s_c, skin, r_min);
+  EXPECT_DOUBLE_EQ(reach, (1.05e-4 + 2e-4) / 8e-4);
+  EXPECT_TRUE(capillary::bridge_in_reach(s_c, skin, reach, r_min, r_min));
+  EXPECT_TRUE(capillary::bridge_in_reach(1.04 * s_c, skin, reach, r_min, r_min));
+  EXPECT_FALSE(capillary::bridge_in_reach(1.06 * s_c, skin, reach, r_min, r_min));
+}
+
+}  // namespace
