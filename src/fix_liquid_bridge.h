@@ -6,9 +6,11 @@
 // s_c and hands their liquid to the grains' other bridges, forms bridges at
 // new contacts, and (mu > 0) lets liquid flow between bridges of a grain
 // (model M2, migration), or sets all bridges to one Laplace pressure (model
-// M1, suction). physics.md sections 3 and 5; doc/fix_liquid_bridge.md.
+// M1, suction). doc/physics.md sections 3 and 5; doc/fix_liquid_bridge.md.
 #ifdef FIX_CLASS
-// Registered at start-up by package_styles.cpp (not through style_fix.h).
+// For LIGGGHTS' own style generation (source-tree build, Make.sh); the
+// CMake build registers the style at start-up (package_styles.cpp).
+FixStyle(liquid/bridge,FixLiquidBridge)
 #else
 
 #ifndef LMP_FIX_LIQUID_BRIDGE_H
@@ -19,6 +21,7 @@
 #include <vector>
 
 #include "fix.h"
+#include "ghost_image_provider.h"
 #include "liquid_bridge_contact.h"
 
 namespace LAMMPS_NS {
@@ -96,6 +99,7 @@ class FixLiquidBridge : public Fix {
   const liquid::LiquidBridgeContact* contact_ = nullptr;
   int volume_offset_ = -1;
   class PairGran* pair_ = nullptr;
+  liquid::GhostImageProvider* images_ = nullptr;  // e.g. fix wedge/periodic
   double covered_gap_factor_ = 0.0;  // contact_distance_factor - 1
   double rmin_ = 0.0, rmax_ = 0.0;     // grain radii seen at the last init
 
@@ -124,7 +128,7 @@ class FixLiquidBridge : public Fix {
   std::string adopted_file_path_;  // file of the fix this one replaced
   bigint last_written_step_ = -1;
 
-  // Per-grain scratch for the parallel pattern (physics.md section 5).
+  // Per-grain scratch for the parallel pattern (doc/physics.md section 5).
   static const int kMaxEvents = 4;  // ruptures per grain per step kept apart
   static const int kEventStride = 4 * kMaxEvents + 1;
   std::vector<double> events_;       // per grain: count, then (n_x,n_y,n_z,V/2)
