@@ -81,7 +81,7 @@ def run_pair(centre_phi, drift, wedge, nprocs=1, nsteps=4000):
     return run, read_dump(run.workdir / "grains.dump")
 
 
-def match_rotated(reference, test, turn, fields=(POS, VEL, SPIN, FORCE), tol=1e-9):
+def match_rotated(reference, test, turn, fields=(POS, VEL, SPIN, FORCE), tol=1e-9, liquid_tol=1e-12):
     """Every grain of `test` equals the reference grain rotated by `turn` and
     then by k sector angles, k in {-1, 0, 1} (crossings); returns the k's."""
     ks = []
@@ -98,7 +98,8 @@ def match_rotated(reference, test, turn, fields=(POS, VEL, SPIN, FORCE), tol=1e-
                 want, got = R @ vectors(ref, names)[a], vectors(tst, names)[a]
                 assert np.allclose(got, want, rtol=0, atol=tol * scale), (step_t, a, names, got,
                                                                          want)
-            assert tst["c_liq"][a] == pytest.approx(ref["c_liq"][a], rel=1e-12, abs=1e-24)
+            assert tst["c_liq"][a] == pytest.approx(ref["c_liq"][a], rel=liquid_tol, abs=1e-24), (
+                step_t, a)
             k_step.append(best)
         ks.append(k_step)
     return ks
@@ -314,3 +315,63 @@ def test_paper_sector_deck_smoke(tmp_path):
         assert abs(row["f_liquid[1]"] - total0) <= 1e-12 * total0
     assert wet[-1]["f_liquid[6]"] > 100, "bridges form"
     assert (tmp_path / "out" / "split_bottom_sector.restart").exists()
+
+
+def write_cluster(path, centre_phi, radius=0.03, z=0.001):
+    """A wet star of four grains drifting at 1.2 m/s along +phi: B with
+    touching, bridged neighbours A (behind it, flying off at 0.5 m/s so that
+    their bridge ruptures after about 1300 steps), C (ahead, the first to
+    cross a face 0.09 rad ahead of B) and D (above, ahead). B's ruptured liquid goes to
+    its bridges with C and D, weighted by their directions from the rupture
+    point, while B-C straddles the face."""
+    R = rot(centre_phi)
+    e_r, e_phi, e_z = R[:, 0], R[:, 1], R[:, 2]
+    rad = {"A": 0.0008, "B": 0.00085, "C": 0.00075, "D": 0.0008}
+    gap = -5e-6
+    xb = radius * e_r + z * e_z
+    tilt = (0.97 * e_phi + 0.243 * e_r)
+    pos = {"B": xb,
+           "A": xb - (rad["A"] + rad["B"] + gap) * tilt,
+           "C": xb + (rad["C"] + rad["B"] + gap) * (0.97 * e_phi - 0.243 * e_r),
+           "D": xb + (rad["D"] + rad["B"] + gap) * (0.9 * e_z + 0.436 * e_phi)}
+    drift = 1.2 * e_phi
+    vel = {k: drift.copy() for k in pos}
+    vel["A"] = drift - 0.5 * tilt
+    spin = {"A": R @ [0, 0, 20.0], "B": R @ [5.0, 0, 0], "C": R @ [0, -8.0, 3.0], "D": R @ [0, 0, 0]}
+    lines = []
+    for tag, k in enumerate("ABCD", start=1):
+        lines.append("create_atoms 1 single %r %r %r units box" % tuple(pos[k]))
+        lines.append(f"set atom {tag} density 2500 diameter {2 * rad[k]!r}")
+        lines.append(f"group g{tag} id {tag}")
+        lines.append("velocity g%d set %r %r %r units box" % ((tag,) + tuple(vel[k])))
+        lines.append("set atom %d omegax %r omegay %r omegaz %r" % ((tag,) + tuple(spin[k])))
+    Path(path).write_text("\n".join(lines) + "\n")
+
+
+def run_cluster(tmp_path, centre_phi, wedge):
+    workdir = tmp_path / f"cluster_{wedge}"
+    workdir.mkdir()
+    write_cluster(workdir / "grains.in", centre_phi)
+    run = run_deck("wedge_cluster.in", 1, {"grains": workdir / "grains.in", "wedge": wedge,
+                                           "phi_lo": 0.0, "phi_hi": ALPHA, "nsteps": 4000,
+                                           "every": 100}, workdir=workdir)
+    assert run.returncode == 0, run.output[-3000:]
+    return run, read_dump(workdir / "grains.dump")
+
+
+def test_rupture_next_to_a_face_redistributes_as_in_open_space(tmp_path):
+    """A bridge ruptures while the grain's other bridges straddle the face:
+    its liquid reaches them with the same weights as in open space (the
+    rupture directions forwarded to the images are rotated), grain by grain."""
+    centre = ALPHA - 0.09
+    open_run, open_space = run_cluster(tmp_path, centre, 0)
+    run, sector = run_cluster(tmp_path, centre, 1)
+    assert open_run.last("f_liquid[5]") == 1, "the A-B bridge ruptures"
+    assert run.last("f_liquid[5]") == 1
+    # four grains in contact amplify round-off more than two: 1e-7
+    ks = match_rotated(open_space, sector, 0.0, tol=1e-7, liquid_tol=1e-9)
+    # at the rupture (the dump after it), C is across the face and B is not
+    n_rupture = next(n for n, row in enumerate(open_run.thermo) if row["f_liquid[5]"] == 1)
+    assert ks[n_rupture][1] == 0 and ks[n_rupture][2] == -1, ks[n_rupture]
+    liquid_b = [snap["c_liq"][1] for _, snap in open_space]
+    assert liquid_b[-1] != pytest.approx(liquid_b[0], rel=1e-3), "B's bridges took A-B's liquid"
