@@ -5,7 +5,8 @@ open space (no sector) or elsewhere in the sector, rotated onto the run under
 test with numpy, so that a grain that crossed a face must match the reference
 after one rotation by the sector angle."""
 import math
-import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -221,8 +222,6 @@ SHEAR = {"nsettle": 3000, "nshear": 12000, "wall_speed": 0.5, "thermo_every": 10
 
 
 def sheared_sector(workdir, nprocs, **extra):
-    import subprocess
-    import sys
     subprocess.run([sys.executable, str(STL), "circular", "--r-in-mm", "20", "--r-slit-mm", "25",
                     "--r-out-mm", "30", "--wall-height-mm", "6", "--segments", "120",
                     "--outdir", str(workdir)], check=True, stdout=subprocess.DEVNULL)
@@ -299,7 +298,7 @@ def test_paper_sector_deck_smoke(tmp_path):
     rupture."""
     repo = Path(__file__).resolve().parents[2]
     run = run_deck(repo / "input_scripts" / "split_bottom_sector.in", 2,
-                   {"outdir": tmp_path / "out", "tools": repo / "tools", "python": "/usr/bin/python3",
+                   {"outdir": tmp_path / "out", "tools": repo / "tools", "python": sys.executable,
                     "height_mm": 5, "pour_time": 0.05, "relax_time": 0.01, "turns": 0.0003,
                     "ndumps": 2, "nvtk": 1, "nthermo": 6, "nrestart": 2}, workdir=tmp_path)
     assert run.returncode == 0, run.output[-3000:]
