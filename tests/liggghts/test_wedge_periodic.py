@@ -179,7 +179,7 @@ def test_rigidly_rotating_ring_keeps_its_energy_and_bridges(tmp_path):
     every grain crossing the faces twice, it must stay a rigid body: the
     kinetic energy of the rigid rotation (computed here from the grains),
     every bridge, the liquid, each grain's radius and the angle it turned by."""
-    alpha, omega, nsteps, dt = 0.15, 5.0, 30000, 2e-6
+    alpha, omega, nsteps, dt = 0.2, 5.0, 40000, 2e-6
     n = write_ring_packing(tmp_path / "rings.in", alpha=alpha,
                            radii_mm=(22.0, 23.2, 24.4, 25.6, 26.8, 28.0))
     run = run_deck("wedge_rigid.in", 1, {"grains": tmp_path / "rings.in", "alpha": alpha,
