@@ -22,12 +22,15 @@
 // least fragile: libliggghts calls post_create() through its procedure
 // linkage table, so a definition in the executable takes precedence (ELF
 // symbol interposition, the mechanism behind replacing malloc). Ours runs
-// LIGGGHTS' own post_create (looked up with dlsym(RTLD_NEXT)) and then
-// registers the styles again. It also runs when LAMMPS is constructed.
+// LIGGGHTS' own post_create (looked up with dlsym(RTLD_NEXT)) and then, for
+// an instance whose styles were registered before (so: after a `clear`),
+// registers them again. At construction it leaves registration to main()
+// (`-h` lists the styles as what that registration adds).
 // doc/fix_liquid_bridge.md, "Restrictions"; tests/liggghts/test_workflows.py.
 #include <dlfcn.h>
 #include <cstdio>
 #include <cstdlib>
+#include <set>
 
 #include "fix_insert_stream.h"  // pair_gran_base.h needs it first
 #include "contact_models.h"
@@ -87,6 +90,12 @@ void register_cohesion_model() {
   register_rolling_variants<HERTZ, TANGENTIAL_NO_HISTORY>();
 }
 
+// LAMMPS instances register_package_styles() has seen.
+std::set<const LAMMPS_NS::LAMMPS*>& registered_instances() {
+  static std::set<const LAMMPS_NS::LAMMPS*> instances;
+  return instances;
+}
+
 template <typename T>
 LAMMPS_NS::Fix* create_fix(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) {
   return new T(lmp, narg, arg);
@@ -103,6 +112,7 @@ void register_package_styles(LAMMPS_NS::LAMMPS* lmp) {
   (void)models_registered;
   // New style tables: a new Modify, so no fix of the old one is replaced.
   LAMMPS_NS::FixLiquidBridge::forget_replaced_states(lmp);
+  registered_instances().insert(lmp);
 
   auto& fixes = detail::fix_map(lmp->modify);
   fixes["liquid/bridge"] = &create_fix<LAMMPS_NS::FixLiquidBridge>;
@@ -126,5 +136,5 @@ void LAMMPS_NS::LAMMPS::post_create() {
     exit(1);
   }
   liggghts_post_create(this);
-  liquid::register_package_styles(this);
+  if (liquid::registered_instances().count(this)) liquid::register_package_styles(this);
 }

@@ -300,7 +300,7 @@ fix m6 all property/global contactAngle peratomtype 10 10
 pair_style gran model hertz tangential history cohesion liquid/bridge
 pair_coeff * *
 timestep 2e-6
-fix {fix_id} all liquid/bridge liquid_content ${{content}}
+fix {fix_id} all liquid/bridge liquid_content {content}
 fix integr all nve/sphere
 variable added equal f_{fix_id}[9]
 variable removed equal f_{fix_id}[10]
@@ -316,7 +316,7 @@ run 500
 def test_clear_then_a_second_deck_in_the_same_input(nprocs, tmp_path):
     # After `clear` LIGGGHTS has new style tables; the package's styles
     # must be known again (here: continuing from a restart file).
-    run = run_stage(RESTART.format(fix_id="liquid"), nprocs, tmp_path)
+    run = run_stage(RESTART.format(fix_id="liquid", content="${content}"), nprocs, tmp_path)
     assert_balanced(run)
     assert "Invalid" not in run.output
     before, after = split_runs(run)
@@ -325,11 +325,19 @@ def test_clear_then_a_second_deck_in_the_same_input(nprocs, tmp_path):
 
 
 def test_restart_read_by_a_fix_of_another_id_is_an_error(tmp_path):
-    run = run_stage(RESTART.format(fix_id="wet"), 1, tmp_path)
+    run = run_stage(RESTART.format(fix_id="wet", content="${content}"), 1, tmp_path)
     assert run.returncode != 0
     errors = run.error_lines()
     assert errors and "Fix liquid/bridge (id wet)" in errors[0], run.output[-2000:]
     assert "another fix liquid/bridge ID" in errors[0]
+
+
+def test_restart_with_another_liquid_content_keeps_the_liquid_and_warns(tmp_path):
+    run = run_stage(RESTART.format(fix_id="liquid", content="0.05"), 1, tmp_path)
+    assert_balanced(run)
+    assert "the liquid was set up with liquid_content 0.01; it is kept" in run.output
+    before, after = split_runs(run)
+    assert after[0]["f_liquid[1]"] == pytest.approx(before[-1]["f_liquid[1]"], rel=1e-14)
 
 
 COLUMNS = ("step time total_liquid bridge_liquid film_liquid bridges ruptures formations "
