@@ -119,11 +119,10 @@ def main():
               "(the balance above would show it)")
     print("LIGGGHTS memory per processor at each run [MB]: " + " ".join(f"{m:.2f}" for m in memory))
     if samples:
-        third = max(1, len(samples) // 3)
-        early = max(s[1] for s in samples[:third])
-        late = max(s[1] for s in samples[-third:])
-        print(f"RSS of all ranks [MB]: first third max {early:.1f}, last third max {late:.1f} "
-              f"({len(samples)} samples)")
+        (work / "rss.txt").write_text("".join(f"{t:.1f} {m:.1f} {n}\n" for t, m, n in samples))
+        tenth = [samples[min(len(samples) - 1, (k * len(samples)) // 10)][1] for k in range(1, 11)]
+        print("RSS of both ranks [MB] at each tenth of the wall time: " +
+              " ".join(f"{m:.1f}" for m in tenth) + f" ({len(samples)} samples, {work}/rss.txt)")
     # flat: no growth from the second run on (the first run allocates)
     flat = not memory or max(memory[1:] or memory) <= 1.05 * memory[min(1, len(memory) - 1)]
     print(f"memory flat: {'yes' if flat else 'NO'}")

@@ -165,21 +165,28 @@ def test_suction_two_touching_grains_take_the_calculators_contact_pressure(r2, t
 
 
 def independent_volumes(rows, radius, theta, P):
-    """V_i with pressure_laplace(V_i, s_i) = P, by bisection in V over
-    liquid-bridge-calc (one call per iteration for all bridges)."""
-    lo = [0.5 * r[5] for r in rows]
-    hi = [2.0 * r[5] for r in rows]
-    for _ in range(28):  # a factor 4 halved in log 28 times: 5e-9 relative
-        mid = [math.sqrt(a * b) for a, b in zip(lo, hi)]
-        out = calculator([(radius[int(r[0])], radius[int(r[1])], v, r[6], theta, GAMMA)
-                          for r, v in zip(rows, mid)])
-        for k, o in enumerate(out):
+    """V_i with pressure_laplace(V_i, s_i) = P for every dumped bridge, from
+    liquid-bridge-calc alone: each round evaluates the pressure on a grid of
+    volumes per bridge (one calculator call for all bridges), keeps the grid
+    interval where it crosses P and refines it; the last round interpolates
+    linearly in ln V."""
+    lo = [math.log(0.5 * r[5]) for r in rows]
+    hi = [math.log(2.0 * r[5]) for r in rows]
+    points = 16
+    for round_ in range(4):
+        grids = [[a + (b - a) * k / points for k in range(points + 1)] for a, b in zip(lo, hi)]
+        out = calculator([(radius[int(r[0])], radius[int(r[1])], math.exp(x), r[6], theta, GAMMA)
+                          for r, grid in zip(rows, grids) for x in grid])
+        for n, grid in enumerate(grids):
+            p = [o["pressure_laplace"] for o in out[n * (points + 1):(n + 1) * (points + 1)]]
             # suction falls as the volume grows (stable branch); 0 = no bridge
-            if o["pressure_laplace"] != 0.0 and o["pressure_laplace"] < P:
-                lo[k] = mid[k]
+            k = next(k for k in range(points) if p[k] != 0.0 and p[k] < P <= p[k + 1])
+            if round_ < 3:
+                lo[n], hi[n] = grid[k], grid[k + 1]
             else:
-                hi[k] = mid[k]
-    return [math.sqrt(a * b) for a, b in zip(lo, hi)]
+                w = (P - p[k]) / (p[k + 1] - p[k])
+                lo[n] = hi[n] = grid[k] + w * (grid[k + 1] - grid[k])
+    return [math.exp(x) for x in lo]
 
 
 def test_suction_packing_pressure_passes_an_independent_root_check(tmp_path):
