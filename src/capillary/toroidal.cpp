@@ -62,14 +62,18 @@ ToroidalBridge toroidal_bridge(const BridgeParams& p, double separation,
   const double sb = std::sin(b);
   t.force_contact_line = 2.0 * M_PI * p.gamma * R * sb * std::sin(b + p.theta) -
                          M_PI * R * R * sb * sb * t.pressure;
-  t.volume = toroidal_volume(R, p.theta, r1, r2, b);
+  // Near theta = 90 deg the ring and cap terms cancel for small b, leaving
+  // round-off of either sign (found by fuzz/fuzz_single_bridge): a volume is
+  // never negative.
+  t.volume = std::fmax(toroidal_volume(R, p.theta, r1, r2, b), 0.0);
   return t;
 }
 
 ToroidalBridge toroidal_bridge_for_volume(const BridgeParams& p, double volume,
                                           double separation) {
   // Scan b upward for the first admissible b whose volume reaches V, then
-  // bisect in that interval.
+  // bisect in that interval. No liquid, no bridge.
+  if (!(volume > 0.0)) return ToroidalBridge{};
   const double b_max = largest_half_filling_angle(p.theta);
   constexpr int kScan = 400;
   double b_lo = 0.0;

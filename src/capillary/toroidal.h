@@ -31,7 +31,7 @@ ToroidalBridge toroidal_bridge(const BridgeParams& p, double separation,
 /// The toroidal bridge of volume V at gap s (s < 0 treated as 0): the root b
 /// of V(b) = V on the branch where r2 > 0 and b + theta < pi/2, found by
 /// bisection (V(b) increases with b there). exists = false if V is outside
-/// what that branch can hold.
+/// what that branch can hold, and for V <= 0.
 ToroidalBridge toroidal_bridge_for_volume(const BridgeParams& p, double volume,
                                           double separation);
 

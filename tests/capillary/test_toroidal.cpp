@@ -76,3 +76,31 @@ TEST(ToroidalTest, NoConcaveTorusBeyondItsRange) {
 
 }  // namespace
 }  // namespace capillary
+
+namespace capillary {
+namespace {
+
+// Found by fuzz/fuzz_single_bridge: at a contact angle just below 90 deg and
+// V = 0 the volume search returned a "bridge" of volume -2.4e-62 (round-off
+// of the ring and cap terms, which cancel for small b).
+TEST(ToroidalTest, NoBridgeWithoutLiquidAndNoNegativeVolumeNear90Degrees) {
+  const BridgeParams p{1.7585644149131884e-05, 3.5171288298274216e-06, 1.5707919877370424,
+                       0.075968121448156373};
+  EXPECT_FALSE(toroidal_bridge_for_volume(p, 0.0, -2.9309406915227062e-06).exists);
+  EXPECT_FALSE(toroidal_bridge_for_volume(p, -1e-20, 0.0).exists);
+  for (double b = 1e-6; b < 1e-3; b *= 1.5) {
+    const ToroidalBridge t = toroidal_bridge(p, 0.0, b);
+    if (t.exists) {
+      EXPECT_GE(t.volume, 0.0) << b;
+    }
+  }
+  const double R = effective_radius(p.R1, p.R2);
+  const ToroidalBridge t = toroidal_bridge_for_volume(p, 1e-6 * R * R * R, 0.0);
+  if (t.exists) {  // (b < 3.6e-6 rad here: round-off limits the match to V)
+    EXPECT_GT(t.volume, 0.0);
+    EXPECT_NEAR(t.volume / (1e-6 * R * R * R), 1.0, 0.1);
+  }
+}
+
+}  // namespace
+}  // namespace capillary
