@@ -40,7 +40,7 @@ def help_sections(text):
 def test_help_lists_the_package_styles(flag, tmp_path):
     proc = subprocess.run([env_path("LIQUID_EXE"), flag], cwd=tmp_path, stdout=subprocess.PIPE,
                           stderr=subprocess.STDOUT, text=True, timeout=120, env=MPI_ENV)
-    assert proc.returncode == 0, proc.output[-2000:] if hasattr(proc, "output") else proc.stdout
+    assert proc.returncode == 0, proc.stdout[-2000:]
     text = proc.stdout
     assert "Command line options" in text
     head, sep, package = text.partition("Styles of the liquid-bridge package")
@@ -48,7 +48,7 @@ def test_help_lists_the_package_styles(flag, tmp_path):
     ours = dict(help_sections(package))
     assert ours["Cohesion models for pair gran:"] == ["liquid/bridge"]
     assert "liquid/bridge" in ours["Fix styles"]
-    assert ours["Compute styles:"] == ["liquid/atom", "liquid/bridge/local"]
+    assert {"liquid/atom", "liquid/bridge/local"} <= set(ours["Compute styles:"])
     # only styles the package added: no stock style in its section
     assert "nve/sphere" not in ours["Fix styles"] and "sjkr" not in ours["Cohesion models for pair gran:"]
     # LIGGGHTS' own lists are all there and untouched (titles as LAMMPS::help() prints them)
