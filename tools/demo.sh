@@ -32,9 +32,10 @@ fmt_time() {  # seconds -> 1h02m03s / 2m03s / 3s
   else printf '%ds' "$s"; fi
 }
 
-# Follows the run: before the shear, the LIGGGHTS log's step column (pour and
-# press); during the shear, the deck's liquid.log (step, shear displacement,
-# liquid figures), with the time left from the shear rate so far.
+# Follows the run: before the shear, the step column of LIGGGHTS' screen
+# output (pour and press); during the shear, the deck's liquid.log (step,
+# shear displacement, liquid figures), with the time left from the shear
+# rate so far.
 follow_progress() {
   local start=$1 shear_t0="" shear_d0="" now elapsed line step done pct rate left
   while sleep "$EVERY"; do
@@ -50,7 +51,8 @@ follow_progress() {
         [ -n "$left" ] && echo ", about $(fmt_time "$left") left" || echo ", estimating time left"
       ), bridges $(awk '{printf "%d", $6}' <<<"$line"), ruptures $(awk '{printf "%d", $7}' <<<"$line")"
     else
-      step=$(awk '$1 ~ /^[0-9]+$/ && NF > 3 {s = $1} END {print s}' "$LOG" 2>/dev/null || true)
+      step=$(awk '/^ *Step/ {t = 1; next} /^Loop time/ {t = 0} t && $1 ~ /^[0-9]+$/ {s = $1}
+                  END {print s}' "$OUT/screen.txt" 2>/dev/null || true)
       log "preparing the packing (insert, pour, press): step ${step:-0}, elapsed $(fmt_time $elapsed)"
     fi
   done
@@ -63,7 +65,11 @@ follow_progress "$START" &
 FOLLOWER=$!
 trap 'kill "$FOLLOWER" 2>/dev/null || true' EXIT
 status=0
-(cd "$REPO_ROOT" && mpirun -np 2 "$BUILD_DIR/liggghts-liquid" \
+# LIGGGHTS' screen output line by line (stdbuf), so that the progress lines
+# see the thermo steps as they come (its log file is written in blocks)
+LINEBUF=()
+command -v stdbuf >/dev/null 2>&1 && LINEBUF=(stdbuf -oL)
+(cd "$REPO_ROOT" && "${LINEBUF[@]}" mpirun -np 2 "$BUILD_DIR/liggghts-liquid" \
    -in input_scripts/split_bottom_linear.in -var outdir "$OUT" -var disp "$DISP" \
    -var python "$PY" -log "$LOG" -echo log > "$OUT/screen.txt") || status=$?
 kill "$FOLLOWER" 2>/dev/null || true
