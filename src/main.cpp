@@ -78,7 +78,7 @@ void print_help(int argc, char** argv) {
   args.push_back(nullptr);
   LAMMPS* lmp = new LAMMPS(static_cast<int>(args.size()) - 1, args.data(), MPI_COMM_WORLD);
 
-  // The styles are registered already (LAMMPS::post_create, package_styles.cpp).
+  // What register_package_styles() adds (one table in package_styles.cpp).
   const liquid::PackageStyleNames& names = liquid::package_style_names();
   if (lmp->universe->me == 0 && lmp->screen) {
     (lmp->*member_pointer(liquid::detail::LammpsHelp{}))();
