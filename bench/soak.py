@@ -27,7 +27,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO / "tests" / "liggghts"))
-from harness import parse_thermo  # noqa: E402
+from harness import oversubscribe_flags, parse_thermo  # noqa: E402
 
 
 def rss_of_children(pid):
@@ -73,7 +73,7 @@ def main():
     (work / "soak.in").write_text(deck)
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_btl_vader_single_copy_mechanism="none")
-    cmd = ["mpirun", "--oversubscribe", "-np", str(args.np), str(Path(args.exe).resolve()), "-in", "soak.in",
+    cmd = ["mpirun", *oversubscribe_flags("mpirun"), "-np", str(args.np), str(Path(args.exe).resolve()), "-in", "soak.in",
            "-log", "none", "-echo", "none", "-var", "dumpdir", str(work),
            "-var", "nsteps", str(args.steps), "-var", "wall_speed", "1.0",
            "-var", "content", "0.002", "-var", "thermo_every", "100",

@@ -4,6 +4,7 @@ Paths come from the environment CTest sets (tests/liggghts/CMakeLists.txt):
 LIQUID_EXE (build/liggghts-liquid), LIQUID_CALC (build/liquid-bridge-calc),
 SYSTEM_LIGGGHTS (the distribution's liggghts), MPIEXEC.
 """
+import functools
 import os
 import subprocess
 import tempfile
@@ -72,13 +73,24 @@ def parse_thermo(output):
     return rows
 
 
+@functools.lru_cache(maxsize=None)
+def oversubscribe_flags(mpiexec):
+    """['--oversubscribe'] for Open MPI (more ranks than cores on CI machines), else []."""
+    try:
+        version = subprocess.run([mpiexec, "--version"], capture_output=True, text=True,
+                                 timeout=30).stdout
+    except (OSError, subprocess.SubprocessError):
+        version = ""
+    return ["--oversubscribe"] if ("Open MPI" in version or "OpenRTE" in version) else []
+
+
 def run_deck(deck, nprocs=1, variables=None, exe=None, workdir=None, timeout=1200, extra=None):
     """Runs `deck` (a file in decks/ or a path) and returns a Run."""
     exe = exe or env_path("LIQUID_EXE")
     mpiexec = env_path("MPIEXEC", "mpirun")
     workdir = workdir or tempfile.mkdtemp(prefix="liquid-test-")
     deck_path = deck if os.path.isabs(str(deck)) else str(DECKS / deck)
-    cmd = [mpiexec, "--oversubscribe", "-np", str(nprocs), exe, "-in", deck_path, "-log", "none",
+    cmd = [mpiexec, *oversubscribe_flags(mpiexec), "-np", str(nprocs), exe, "-in", deck_path, "-log", "none",
            "-echo", "none"]
     variables = dict(variables or {})
     variables.setdefault("dumpdir", str(workdir))
