@@ -7,7 +7,7 @@
 // Every result must be finite; forces of the Willett laws and every rupture
 // distance, table volume and table gap >= 0; no crash, no sanitizer report.
 // Building the table costs about 1 s per contact angle and radius-ratio node
-// (17 nodes), so the angle comes from a fixed set {0, 40, 80} deg whose
+// (17 nodes), so the angle comes from a fixed set {0, 80} deg whose
 // tables are built before fuzzing (LLVMFuzzerInitialize); the other angles
 // are covered by tests/capillary. fuzz/README.md.
 #include <fuzzer/FuzzedDataProvider.h>
@@ -54,7 +54,7 @@ double log_uniform(FuzzedDataProvider& in, double lo, double hi) {
 
 }  // namespace
 
-const double kTableAngles[] = {0.0, 40.0, 80.0};
+const double kTableAngles[] = {0.0, 80.0};
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   for (double deg : kTableAngles) {  // every radius-ratio node of each table
@@ -71,7 +71,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   q.R1 = log_uniform(in, 1e-6, 1e-1);
   q.R2 = q.R1 * (1.0 + 4.0 * in.ConsumeProbability<double>());
   if (in.ConsumeBool()) std::swap(q.R1, q.R2);
-  q.theta = degrees_to_radians(kTableAngles[in.ConsumeIntegralInRange<int>(0, 2)]);
+  q.theta = degrees_to_radians(kTableAngles[in.ConsumeIntegralInRange<int>(0, 1)]);
   q.gamma = log_uniform(in, 1e-3, 1.0);
   const double R = effective_radius(q.R1, q.R2);
   const double V = in.ConsumeIntegralInRange<int>(0, 15) == 0
