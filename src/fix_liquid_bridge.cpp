@@ -1,6 +1,6 @@
 // fix liquid/bridge: see fix_liquid_bridge.h and doc/fix_liquid_bridge.md.
 //
-// Parallel pattern (physics.md section 5), used by every stage below:
+// Parallel pattern (doc/physics.md section 5), used by every stage below:
 // the pair's half neighbour list (newton off) holds each bridge once per
 // processor that owns one of its grains; a bridge whose grains live on two
 // processors has one copy on each. Per-grain sums are accumulated at the
@@ -405,7 +405,7 @@ void FixLiquidBridge::parse_arguments(int narg, char** arg) {
                "(redefine it with the same ID to change settings)", modify->fix[f]->id);
       fail(msg);
     }
-  // The bridge bookkeeping needs each pair once per owner (physics.md
+  // The bridge bookkeeping needs each pair once per owner (doc/physics.md
   // section 5): LIGGGHTS' granular pair styles need newton off anyway.
   if (force->newton_pair) fail("requires newton off (the granular default); remove 'newton on'");
   std::vector<std::string> seen;
@@ -1115,7 +1115,7 @@ void FixLiquidBridge::sum_bridges_per_grain() {
 
 /* ------------------------- M2: rupture --------------------------------- */
 
-// Rupture (physics.md section 3, M2): a bridge with s >= s_c gives V/2 to
+// Rupture (doc/physics.md section 3, M2): a bridge with s >= s_c gives V/2 to
 // each grain (recorded here as an event of that grain end, with the
 // direction of its rupture point); see redistribute_ruptured_liquid().
 void FixLiquidBridge::find_ruptures_and_contacts(double counts[2]) {
@@ -1225,7 +1225,7 @@ void FixLiquidBridge::redistribute_ruptured_liquid() {
 
 /* ------------------------- M2: formation ------------------------------- */
 
-// Formation (physics.md section 3, M2): a new contact's bridge takes its
+// Formation (doc/physics.md section 3, M2): a new contact's bridge takes its
 // volume from the two grains' films first, then from their other bridges.
 // A grain's film is liquid swollen by an earlier rupture at positive
 // pressure, so all of it goes into the grain's new bridges; only what is
@@ -1268,7 +1268,7 @@ void FixLiquidBridge::formation_stage() {
 
 /* ------------------------- M2: film flow ------------------------------- */
 
-// Film flow (physics.md section 3): dV_i/dt = mu sum_j (P_j - P_i) over the
+// Film flow (doc/physics.md section 3): dV_i/dt = mu sum_j (P_j - P_i) over the
 // bridges j sharing a grain with i; per grain end this is S_g - n_g P_i.
 void FixLiquidBridge::film_flow_stage() {
   double* radius = atom->radius;
@@ -1310,7 +1310,7 @@ void FixLiquidBridge::film_flow_stage() {
 
 /* ------------------------- M1: suction --------------------------------- */
 
-// M1 (physics.md section 3): all bridges share one Laplace pressure, chosen
+// M1 (doc/physics.md section 3): all bridges share one Laplace pressure, chosen
 // so that the total liquid is conserved; V_i = V(P, s_i).
 void FixLiquidBridge::suction_step(bool solve) {
   double* radius = atom->radius;

@@ -13,7 +13,7 @@ LIQUID_DEBS=(
   libopenmpi-dev openmpi-bin
   libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-numpy python3-matplotlib python3-scipy python3-pytest
+  python3 python3-numpy python3-matplotlib python3-scipy python3-pytest python3-tqdm
 )
 # Only for tools/test.sh --sanitize: libFuzzer (clang), valgrind memcheck.
 LIQUID_SANITIZE_DEBS=(clang-14 libclang-rt-14-dev valgrind)
