@@ -18,6 +18,16 @@ import sys
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
+def fit_is_the_profile_minimum(rep):
+    """The fitted C does at least as well as every C of its cost profile (an independent scan
+    of the same range): a fit stuck in a local minimum, or reporting another C than the one it
+    found, fails."""
+    import csv
+    with open(rep["profile"]) as f:
+        rms = [float(r["rms_residual"]) for r in csv.DictReader(f)]
+    return bool(rms) and rep["rms_residual"] <= min(rms) * (1 + 1e-6)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--run", required=True, help="run folder of a deck test")
@@ -53,6 +63,9 @@ def main(argv=None):
         byq = s.get("continuum_by_quantity", {})
         for q in ("bridge_liquid_content", "bridge_volume_mean"):
             check(q in byq and math.isfinite(byq[q]["C_mm2"]) and byq[q]["C_mm2"] > 0, "no C fitted to " + q)
+            if q in byq:
+                check(fit_is_the_profile_minimum(byq[q]), "C fitted to %s is not the minimum of its "
+                      "cost profile: %r" % (q, byq[q]))
         check(s["first_snapshot_at_rest"] == rs["first_snapshot_at_rest"], "rest snapshot flag")
         check(cons.get("bridges_first", 0) > 0, "no bridge count from the liquid file")
         check(s["band"].get("heights_fitted", 0) > 0, "no height of the shear band fitted")

@@ -202,6 +202,13 @@ def main(argv=None):
               f"bridges dump rows {nbridges[0]} != f_liquid[4] {f4_start} at step {steps[0]}")
         volumes = bsnaps[-1].columns["c_br[6]"]
         check(all(v > 0 and math.isfinite(v) for v in volumes), "bridge volumes must be > 0")
+        # the dumped bridges hold the fix's bridge liquid (f_liquid[2]) at the shear's start:
+        # the dump and the fix's bookkeeping agree in sum, to the dump's 6 digits (%g; one
+        # missing bridge of thousands is a few 1e-4)
+        f2_start = screen_rows[0][scol[thermo_name("f_liquid[2]")]]
+        dumped = float(bsnaps[0].columns["c_br[6]"].sum())
+        check(abs(dumped - f2_start) <= 5e-6 * f2_start,
+              f"sum of dumped bridge volumes {dumped:.9e} != f_liquid[2] {f2_start:.9e} at step {steps[0]}")
 
         # run.json: the deck's settings for the post-processing
         import json
