@@ -118,7 +118,10 @@ def read_fix_file(path):
 
     The first line is ``# step time NAME ...``; the rows are whitespace-separated
     numbers (a row of the wrong length, e.g. cut by a crash, is skipped; further
-    ``#`` lines, e.g. the header repeated by a continued run, are skipped).
+    ``#`` lines, e.g. the header repeated by a continued run, are skipped). A run
+    continued from a restart appends rows from the restart's step on: the earlier
+    rows of those steps (written after the restart file, before the run stopped) are
+    replaced by the continued run's.
     """
     names, rows = None, []
     with open(path, errors="replace") as fh:
@@ -135,7 +138,10 @@ def read_fix_file(path):
             if len(t) != len(names):
                 continue
             try:
-                rows.append([float(x) for x in t])
+                row = [float(x) for x in t]
+                while rows and rows[-1][0] >= row[0]:  # continued from an earlier restart
+                    rows.pop()
+                rows.append(row)
             except ValueError:
                 raise PostError("%s:%d: non-numeric field in %r" % (path, lineno, line.strip())) from None
     if names is None:

@@ -205,9 +205,10 @@ FixLiquidBridge::FixLiquidBridge(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, n
     film_[i] = 0.0;
     history_tag_[i] = atom->tag[i];
   }
-  const bool appending = (adopt_state_of_replaced_fix(), !file_path_.empty() &&
-                          file_path_ == adopted_file_path_);
-  if (file_every_ > 0) open_file(appending);
+  adopt_state_of_replaced_fix();
+  // The file opens at the first setup: by then restart() may have said that
+  // this run continues an earlier one (append to its file, not truncate it).
+  file_append_ = !file_path_.empty() && file_path_ == adopted_file_path_;
 }
 
 FixLiquidBridge::~FixLiquidBridge() {
@@ -365,7 +366,9 @@ void FixLiquidBridge::open_file(bool append) {
   if (comm->me == 0) {
     file_ = fopen(file_path_.c_str(), append ? "a" : "w");
     ok = file_ != nullptr;
-    if (file_ && !append) {
+    // A header in a new (or empty) file; an appended file has its own.
+    if (file_ && append) fseek(file_, 0, SEEK_END);
+    if (file_ && (!append || ftell(file_) == 0)) {
       fputs("# step time", file_);
       for (int k = 0; k < VECTOR_SIZE; ++k) fprintf(file_, " %s", kColumnNames[k]);
       fputc('\n', file_);
@@ -755,6 +758,10 @@ void FixLiquidBridge::setup(int) {
   check_bridges_in_reach();
   if (model_ == Model::Suction) suction_step(true);
   else if (mu_ > 0.0) check_film_flow_stability();
+  if (file_every_ > 0 && !file_opened_) {
+    open_file(file_append_);
+    file_opened_ = true;
+  }
   if (file_every_ > 0 && update->ntimestep % file_every_ == 0) write_file_row();
 }
 
@@ -1084,6 +1091,10 @@ void FixLiquidBridge::post_force(int) {
   }
   if (model_ == Model::Migration) migration_step();
   else suction_step(update->ntimestep % suction_every_ == 0);
+  if (file_every_ > 0 && !file_opened_) {
+    open_file(file_append_);
+    file_opened_ = true;
+  }
   if (file_every_ > 0 && update->ntimestep % file_every_ == 0) write_file_row();
 }
 
@@ -1581,6 +1592,7 @@ void FixLiquidBridge::restart(char* buf) {
   const double* state = reinterpret_cast<double*>(buf);
   set_global_state(state, state[0] == kStateVersion2 ? kStateSize : 6);
   before_valid_ = false;
+  file_append_ = true;  // a continued run: its rows go after the earlier run's
   warn_if_setup_changed();
 }
 

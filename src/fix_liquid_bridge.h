@@ -126,6 +126,8 @@ class FixLiquidBridge : public Fix {
   // Output file (rank 0).
   FILE* file_ = nullptr;
   std::string adopted_file_path_;  // file of the fix this one replaced
+  bool file_append_ = false;       // continue the file (replaced fix, restart)
+  bool file_opened_ = false;
   bigint last_written_step_ = -1;
 
   // Per-grain scratch for the parallel pattern (doc/physics.md section 5).

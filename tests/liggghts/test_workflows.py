@@ -368,6 +368,26 @@ run 500
             assert r["removed"] == t["v_removed"]
 
 
+def test_file_continues_across_a_restart(tmp_path):
+    """A run continued from a restart file (clear, read_restart, the fix again with its
+    file) appends to the earlier run's file instead of truncating it: one header, every
+    step of both runs once (the restart's step written by both: the reader keeps one)."""
+    stage = RESTART.format(fix_id="liquid", content="${content}").replace(
+        "liquid_content ${content}\n", "liquid_content ${content} file liquid.txt 250\n")
+    run = run_stage(stage, 1, tmp_path, {"fixargs": "file liquid.txt 250"})
+    assert_balanced(run)
+    lines = (tmp_path / "liquid.txt").read_text().splitlines()
+    assert lines[0] == "# " + " ".join(COLUMNS)
+    assert sum(l.startswith("#") for l in lines) == 1
+    steps = [int(float(l.split()[0])) for l in lines[1:]]
+    last = int(run.thermo[-1]["Step"])
+    before, after = split_runs(run)
+    assert int(after[0]["Step"]) > 0  # the continued run starts at the restart's step
+    assert steps[0] == 0 and steps[-1] == last, steps
+    assert sorted(set(steps)) == list(range(0, last + 1, 250)), steps
+    assert len(steps) - len(set(steps)) <= 1, steps  # the restart's step at most twice
+
+
 def test_file_needs_a_path_and_a_step_count(tmp_path):
     run = run_stage("run 10\n", 1, tmp_path, {"fixargs": "file out.txt 0"})
     assert run.returncode != 0

@@ -186,6 +186,20 @@ def test_fix_file_is_read_by_column_name(tmp_path):
         runinfo.read_fix_file(str(bad))
 
 
+def test_fix_file_of_a_continued_run_keeps_the_continued_rows(tmp_path):
+    """A run stopped at step 3000 after its restart at 2000, continued from that restart:
+    the file holds 1000..3000, then (appended) 2000..4000; the continued rows replace the
+    earlier ones of the same steps, and the result is one increasing series."""
+    path = tmp_path / "liquid.txt"
+    def row(step, bridges):
+        return "%d %g 2e-9 1.9e-9 1e-10 %d 0 0 0 0 0 0 0\n" % (step, step * 1e-6, bridges)
+    path.write_text(FIX_FILE_HEADER + row(1000, 1) + row(2000, 2) + row(3000, 3)
+                    + row(2000, 20) + row(3000, 30) + row(4000, 40))
+    d = runinfo.read_fix_file(str(path))
+    assert list(d["step"]) == [1000, 2000, 3000, 4000]
+    assert list(d["bridges"]) == [1, 20, 30, 40]
+
+
 def test_old_liquid_log_of_fix_print_is_still_read(tmp_path):
     """liquid.log of the older decks (fix print, title 'Step v_shear_disp f_liquid[1..8]',
     a 'timestep' line first)."""
