@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <utility>
 
+#include "bridge_checks.h"
 #include "capillary/bridge.h"
 #include "capillary/capillary_force.h"
 #include "capillary/rupture.h"
@@ -27,35 +28,19 @@ namespace {
 
 using namespace capillary;
 
-BridgeParams g_params;
-double g_volume = 0.0, g_gap = 0.0;
-
-[[noreturn]] void fail(const char* function, const char* what, double value) {
-  std::fprintf(stderr,
-               "fuzz_single_bridge: %s: %s (got %.17g) at R1 = %.17g, R2 = %.17g, "
-               "theta = %.17g rad, gamma = %.17g, V = %.17g, s = %.17g\n",
-               function, what, value, g_params.R1, g_params.R2, g_params.theta, g_params.gamma,
-               g_volume, g_gap);
-  std::abort();
-}
-
-void finite(const char* function, double v) {
-  if (!std::isfinite(v)) fail(function, "not finite", v);
-}
-
-void finite_nonnegative(const char* function, double v) {
-  finite(function, v);
-  if (v < 0.0) fail(function, "negative", v);
-}
-
-double log_uniform(FuzzedDataProvider& in, double lo, double hi) {
-  return lo * std::pow(hi / lo, in.ConsumeProbability<double>());
-}
+using fuzz::fail;
+using fuzz::finite;
+using fuzz::finite_nonnegative;
+using fuzz::g_gap;
+using fuzz::g_params;
+using fuzz::g_volume;
+using fuzz::log_uniform;
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   FuzzedDataProvider in(data, size);
+  fuzz::g_target = "fuzz_single_bridge";
   BridgeParams p;
   p.R1 = log_uniform(in, 1e-6, 1e-1);
   p.R2 = p.R1 * (1.0 + 4.0 * in.ConsumeProbability<double>());
