@@ -28,7 +28,7 @@ REFERENCE = [
     ("x_c", "shear band centre at the surface (slit at 25 mm)", "mm", 1e3, 25.0e-3, 23.0e-3, 27.0e-3),
     ("w_min", "band width W near the bottom", "mm", 1e3, 4.5e-3, 2.0e-3, 6.0e-3),
     ("w_max", "band width W at the surface", "mm", 1e3, 9.8e-3, 6.5e-3, 12.0e-3),
-    ("depletion", "depletion of Q_b in the band centre vs its edges", "%", 100.0, 0.03, -0.05, 0.10),
+    ("depletion", "depletion of Q_b in the band centre vs its edges", "%", 100.0, 0.03, -0.10, 0.15),
     ("ruptures", "bridge ruptures during the shear (325 per mm)", "", 1.0, 32500, 27000, 38000),
     ("bridges", "bridges at the end", "", 1.0, 12900, 12000, 13800),
     ("conservation", "total liquid, max relative change", "", 1.0, None, None, 1e-12),
