@@ -37,7 +37,7 @@ ExternalProject_Add(liquid_fuzzers
   BUILD_ALWAYS ON)
 
 foreach(t ${FUZZ_TARGETS})
-  set(work ${CMAKE_CURRENT_BINARY_DIR}/work/${t})
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/runs/${t})
   file(MAKE_DIRECTORY ${work}/corpus ${work}/artifacts)
   # New inputs go to the build's corpus (first folder), the seeds stay; a
   # crashing input is written to artifacts/ and its path printed.

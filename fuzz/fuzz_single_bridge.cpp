@@ -28,13 +28,7 @@ namespace {
 
 using namespace capillary;
 
-using fuzz::fail;
-using fuzz::finite;
-using fuzz::finite_nonnegative;
-using fuzz::g_gap;
-using fuzz::g_params;
-using fuzz::g_volume;
-using fuzz::log_uniform;
+using namespace fuzz;  // bridge_checks.h: the case tried, the checks
 
 }  // namespace
 
