@@ -7,6 +7,11 @@ file itself) and prints, per run, C fitted to the bridge liquid per volume and t
 the end; then for each definition the mean, the standard deviation and the standard
 error of the mean over the runs. --csv writes the table.
 
+--band prints the shear band instead (band centre and width at the surface from the erf
+fit [mm], the depletion [%], the band/outside ratios of liquid and of bridge number of the
+last window), with the mean and scatter per group: e.g. a full ring against sectors of it,
+--by sector_angle.
+
 Example: runs_table.py out/seed1/linear_m2 out/seed2/linear_m2 out/seed3/linear_m2
 """
 
@@ -48,16 +53,16 @@ def main(argv=None):
     p.add_argument("runs", nargs="+", help="run folders (or their summary.json)")
     p.add_argument("--csv", help="also write the table as CSV")
     p.add_argument("--by", help="group by this run.json key (e.g. youngs) instead of one group")
+    p.add_argument("--band", action="store_true", help="the shear band and band/outside ratios instead of C")
     args = p.parse_args(argv)
+    if args.band:
+        return band_table(args)
     rows = []
     for r in args.runs:
         s = load(r)
         byq = s.get("continuum_by_quantity") or {}
         cons = s.get("conservation") or {}
-        key = None
-        if args.by:
-            rs = s.get("run_settings")
-            key = json.load(open(rs)).get(args.by) if rs and os.path.exists(rs) else None
+        key = group_key(s, args.by)
         rows.append({"run": os.path.basename(os.path.normpath(s.get("run_dir") or r)), "group": key,
                      "C_liquid": (byq.get("bridge_liquid_content") or {}).get("C_mm2"),
                      "C_qb": (byq.get("bridge_volume_mean") or {}).get("C_mm2"),
@@ -85,6 +90,62 @@ def main(argv=None):
         write_csv(args.csv, {k: np.array([np.nan if r[k] is None else r[k] for r in rows], dtype=float)
                              for k in ("C_liquid", "C_qb", "res_liquid", "res_qb", "depletion", "bridges_first",
                                        "bridges_last")})
+    return 0
+
+
+def group_key(summary, key):
+    """The value of run.json's `key` for this run (None without --by or run.json)."""
+    if not key:
+        return None
+    rs = summary.get("run_settings")
+    return json.load(open(rs)).get(key) if rs and os.path.exists(rs) else None
+
+
+BAND_COLUMNS = (("centre_mm", "band centre at the surface [mm]"), ("width_mm", "band width W at the surface [mm]"),
+                ("depletion_pct", "depletion [%]"), ("liquid_ratio", "band/outside liquid ratio"),
+                ("bridge_ratio", "band/outside bridge-number ratio"))
+
+
+def band_row(summary, path, key):
+    band, dep, trend = (summary.get(k) or {} for k in ("band", "depletion", "trend"))
+    scaled = lambda v, f: None if v is None else f * v  # noqa: E731
+    return {"run": os.path.basename(os.path.normpath(summary.get("run_dir") or path)),
+            "group": group_key(summary, key),
+            "shear": summary["windows"][-1].get("shear_text") if summary.get("windows") else None,
+            "centre_mm": scaled(band.get("surface_centre"), 1e3), "width_mm": scaled(band.get("surface_width"), 1e3),
+            "depletion_pct": scaled(dep.get("value"), 100.0), "liquid_ratio": trend.get("liquid_ratio_last"),
+            "bridge_ratio": trend.get("bridge_ratio_last")}
+
+
+def as_number(v):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return np.nan
+
+
+def band_table(args):
+    rows = [band_row(load(r), r, args.by) for r in args.runs]
+    fmt = lambda v, f="%.4g": (f % v) if v is not None and math.isfinite(v) else "n/a"  # noqa: E731
+    print("%-28s %-12s %-24s %9s %8s %8s %8s %8s" % ("run", args.by or "", "sheared", "centre", "W", "deplet.",
+                                                      "liq.rat", "br.rat"))
+    for r in rows:
+        print("%-28s %-12s %-24s %9s %8s %7s%% %8s %8s" % (
+            r["run"][:28], fmt(r["group"]) if r["group"] is not None else "", (r["shear"] or "")[:24],
+            fmt(r["centre_mm"]), fmt(r["width_mm"]), fmt(r["depletion_pct"], "%.1f"),
+            fmt(r["liquid_ratio"], "%.3f"), fmt(r["bridge_ratio"], "%.3f")))
+    groups = sorted({r["group"] for r in rows}, key=lambda g: (g is None, g))
+    for g in groups:
+        sel = [r for r in rows if r["group"] == g]
+        for col, label in BAND_COLUMNS:
+            m, sd, se = stats([r[col] for r in sel])
+            print("%s%s: %s, sd %s, standard error %s over %d run(s)"
+                  % ("" if g is None else "%s = %s: " % (args.by, g), label, fmt(m), fmt(sd), fmt(se), len(sel)))
+    if args.csv:
+        cols = {"group": np.array([as_number(r["group"]) for r in rows])}
+        cols.update({c: np.array([np.nan if r[c] is None else r[c] for r in rows], dtype=float)
+                     for c, _ in BAND_COLUMNS})
+        write_csv(args.csv, cols)
     return 0
 
 

@@ -1,0 +1,44 @@
+"""runs_table.py: per-run rows and the group statistics of the C and band tables."""
+
+import json
+import math
+
+from conftest import run_script
+from postutil import read_csv
+
+
+def write_summary(folder, sector, centre, width, depletion, liquid_ratio, bridge_ratio, c_liquid=0.1, c_qb=0.05):
+    folder.mkdir(parents=True)
+    (folder / "run.json").write_text(json.dumps({"sector_angle": sector}))
+    summary = {"run_dir": str(folder), "run_settings": str(folder / "run.json"),
+               "windows": [{"index": 0, "shear_text": "0-1 turns"}],
+               "band": {"surface_centre": centre, "surface_width": width},
+               "depletion": {"value": depletion},
+               "trend": {"liquid_ratio_last": liquid_ratio, "bridge_ratio_last": bridge_ratio},
+               "continuum_by_quantity": {"bridge_liquid_content": {"C_mm2": c_liquid},
+                                         "bridge_volume_mean": {"C_mm2": c_qb}},
+               "conservation": {}}
+    (folder / "summary.json").write_text(json.dumps(summary))
+    return str(folder)
+
+
+def test_band_table_groups_runs_and_gives_their_scatter(tmp_path):
+    runs = [write_summary(tmp_path / "ring", 6.283, 0.0178, 0.0028, 0.10, 0.85, 0.95),
+            write_summary(tmp_path / "s1", 0.785, 0.0176, 0.0026, 0.12, 0.80, 0.93),
+            write_summary(tmp_path / "s2", 0.785, 0.0180, 0.0030, 0.08, 0.90, 0.97)]
+    out = run_script("runs_table.py", *runs, "--band", "--by", "sector_angle",
+                     "--csv", str(tmp_path / "t.csv")).stdout
+    assert "sector_angle = 0.785: band centre at the surface [mm]: 17.8, sd 0.2828" in out
+    assert "sector_angle = 6.283: depletion [%]: 10, sd n/a" in out
+    t = read_csv(str(tmp_path / "t.csv"))
+    assert list(t["group"]) == [6.283, 0.785, 0.785]
+    assert [round(w, 6) for w in t["width_mm"]] == [2.8, 2.6, 3.0]
+    assert math.isclose(t["liquid_ratio"][1], 0.80)
+
+
+def test_c_table_mean_and_standard_error(tmp_path):
+    runs = [write_summary(tmp_path / ("s%d" % k), 0.0873, 0.15, 0.006, 0.5, 0.5, 0.9, c_liquid=c)
+            for k, c in enumerate((0.10, 0.12, 0.14))]
+    out = run_script("runs_table.py", *runs).stdout
+    # mean 0.12, sd 0.02, standard error 0.02 / sqrt(3)
+    assert "C fitted to the bridge liquid per volume: 0.12 mm^2, sd 0.02, standard error 0.01155 over 3 run(s)" in out
