@@ -12,9 +12,11 @@
 #include <vector>
 
 #include "capillary/bridge.h"
+#include "capillary/capillary_force.h"
 #include "capillary/laplace_table.h"
 #include "capillary/rupture.h"
 #include "capillary/willett.h"
+#include "liquid_bridge_contact.h"
 
 namespace {
 
@@ -143,6 +145,129 @@ void BM_LaplaceTableForce(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LaplaceTableForce);
+
+// M1's inverse lookup: the volume with a given pressure at a given gap, with
+// dV/dP (pressures of random bridges of the table's range, perturbed by 1 %).
+struct PressureTarget {
+  capillary::BridgeParams params;
+  double pressure;
+  double separation;
+};
+const std::vector<PressureTarget>& pressure_targets() {
+  static const std::vector<PressureTarget> list = [] {
+    const auto& table =
+        capillary::LaplaceTable::for_contact_angle(capillary::degrees_to_radians(kThetaDeg));
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+    std::vector<PressureTarget> out;
+    for (const Contact& c : laplace_contacts())
+      out.push_back({c.params, table.pressure(c.params, c.volume, c.separation) * (1.0 + jitter(rng)),
+                     c.separation});
+    return out;
+  }();
+  return list;
+}
+
+void BM_LaplaceTableVolume(benchmark::State& state) {
+  const auto& ts = pressure_targets();
+  const auto& table =
+      capillary::LaplaceTable::for_contact_angle(capillary::degrees_to_radians(kThetaDeg));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const PressureTarget& c = ts[i++ & (kContacts - 1)];
+    double dVdP = 0.0;
+    benchmark::DoNotOptimize(table.volume(c.params, c.pressure, c.separation, &dVdP));
+    benchmark::DoNotOptimize(dVdP);
+  }
+}
+BENCHMARK(BM_LaplaceTableVolume);
+
+// The search volume() replaced (scan of ln V, bisection; on the public
+// lookups, as tests/capillary/test_laplace_table.cpp's reference): the
+// "before" of bench/TABLE_LEVERS.md, measured in the same invocation.
+double scanned_volume(const capillary::LaplaceTable& table, const capillary::BridgeParams& p,
+                      double pressure, double s) {
+  const double R = capillary::effective_radius(p.R1, p.R2);
+  const double v_top = capillary::LaplaceTable::kMaxVolume * R * R * R;
+  const double v_bottom = capillary::LaplaceTable::kMinVolume * R * R * R;
+  if (s >= table.max_separation(p, v_top)) return 0.0;
+  double lo = std::log(v_bottom), hi = std::log(v_top);
+  if (table.max_separation(p, v_bottom) <= s) {
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (table.max_separation(p, std::exp(mid)) > s) hi = mid; else lo = mid;
+    }
+    lo = hi;
+  }
+  const double log_v_min = lo, log_v_max = std::log(v_top);
+  auto excess = [&](double log_V) { return table.pressure(p, std::exp(log_V), s) - pressure; };
+  double b = log_v_max, fb = excess(b);
+  for (int n = 1; n <= 82; ++n) {
+    const double a = log_v_max - (log_v_max - log_v_min) * n / 82;
+    const double fa = excess(a);
+    if ((fa < 0.0) != (fb < 0.0) || fa == 0.0) {
+      double x0 = a, x1 = b, f0 = fa;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (x0 + x1);
+        const double fm = excess(mid);
+        if ((fm < 0.0) == (f0 < 0.0)) { x0 = mid; f0 = fm; } else { x1 = mid; }
+      }
+      return std::exp(0.5 * (x0 + x1));
+    }
+    b = a;
+    fb = fa;
+  }
+  return 0.0;
+}
+
+void BM_LaplaceTableVolumeScan(benchmark::State& state) {
+  const auto& ts = pressure_targets();
+  const auto& table =
+      capillary::LaplaceTable::for_contact_angle(capillary::degrees_to_radians(kThetaDeg));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const PressureTarget& c = ts[i++ & (kContacts - 1)];
+    benchmark::DoNotOptimize(scanned_volume(table, c.params, c.pressure, c.separation));
+  }
+}
+BENCHMARK(BM_LaplaceTableVolumeScan);
+
+// The pair loop's call per separated bridge, LiquidBridgeContact::force (one
+// atom type; Lian's rupture law), against the body it replaced: params(),
+// the cube root of s_c, and capillary_force's dispatch (for the laplace law
+// with the table's lookup by contact angle).
+liquid::LiquidBridgeContact make_contact(capillary::ForceLaw law) {
+  liquid::LiquidBridgeContact contact;
+  contact.set_laws(law, capillary::RuptureLaw::Lian);
+  const double angles[2] = {0.0, capillary::degrees_to_radians(kThetaDeg)};
+  contact.configure(0.05, angles, 1);
+  return contact;
+}
+
+double previous_contact_force(const liquid::LiquidBridgeContact& contact, const Contact& c) {
+  const capillary::BridgeParams p = contact.params(1, 1, c.params.R1, c.params.R2);
+  if (c.separation <= 0.0)
+    return capillary::capillary_force(contact.force_law(), p, c.volume, 0.0, HUGE_VAL);
+  const double s_c = capillary::rupture_distance(contact.rupture_law(), p, c.volume);
+  return capillary::capillary_force(contact.force_law(), p, c.volume, c.separation, s_c);
+}
+
+template <capillary::ForceLaw law, bool previous>
+void BM_ContactForce(benchmark::State& state) {
+  const auto& cs = law == capillary::ForceLaw::Laplace ? laplace_contacts() : contacts();
+  const liquid::LiquidBridgeContact contact = make_contact(law);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Contact& c = cs[i++ & (kContacts - 1)];
+    benchmark::DoNotOptimize(
+        previous ? previous_contact_force(contact, c)
+                 : contact.force(1, 1, c.params.R1, c.params.R2, c.volume, c.separation));
+  }
+}
+BENCHMARK(BM_ContactForce<capillary::ForceLaw::Willett, true>)->Name("BM_ContactForceWillettBefore");
+BENCHMARK(BM_ContactForce<capillary::ForceLaw::Willett, false>)->Name("BM_ContactForceWillett");
+BENCHMARK(BM_ContactForce<capillary::ForceLaw::Laplace, true>)->Name("BM_ContactForceLaplaceBefore");
+BENCHMARK(BM_ContactForce<capillary::ForceLaw::Laplace, false>)->Name("BM_ContactForceLaplace");
 
 // First use of a new contact angle: the build of the two radius-ratio nodes
 // a near-monodisperse pair needs (target: well under 2 s per node; this was

@@ -25,16 +25,7 @@ void LiquidBridgeContact::set_materials(LAMMPS_NS::LAMMPS* lmp, double surface_t
       lmp->error->all(FLERR, msg);
     }
   }
-  gamma_ = surface_tension;
-  ntypes_ = ntypes;
-  theta_.assign((ntypes + 1) * (ntypes + 1), 0.0);
-  tables_.assign(theta_.size(), nullptr);
-  for (int i = 1; i <= ntypes; ++i)
-    for (int j = 1; j <= ntypes; ++j) {
-      // Unlike grains: the mean of the two contact angles.
-      theta_[pair(i, j)] = 0.5 * (contact_angle[i] + contact_angle[j]);
-      tables_[pair(i, j)] = &capillary::LaplaceTable::for_contact_angle(theta_[pair(i, j)]);
-    }
+  configure(surface_tension, contact_angle, ntypes);
 }
 
 void LiquidBridgeContact::prepare_tables(double rmin, double rmax) const {

@@ -361,10 +361,11 @@ const LaplaceTable::Node& LaplaceTable::build(int k) const {
   return *p;
 }
 
-inline bool LaplaceTable::locate(const BridgeParams& p, double volume, Lookup* q) const {
+// The radius-ratio part of locate(): the two ratio nodes and their weight,
+// R and 1 / R; returns the number of volume rows both nodes hold.
+inline int LaplaceTable::locate_ratio(const BridgeParams& p, Lookup* q) const {
   static_assert(kRatioNodes == kRatioIntervals + 1, "ratio grid");
   static_assert(kMaxRadiusRatio < 3.1, "c_max must lie inside the last ratio node");
-  if (!(volume > 0.0)) return false;
   const double lo = std::min(p.R1, p.R2), hi = std::max(p.R1, p.R2);
   const double sum = lo + hi, product = lo * hi;
   const double inv = 1.0 / (sum * product);  // the only division here
@@ -375,10 +376,15 @@ inline bool LaplaceTable::locate(const BridgeParams& p, double volume, Lookup* q
   q->t = (c - kRatioNodeValues[k]) * kInverseRatioSpacing[k];
   q->n0 = &node(k);
   q->n1 = q->t > 0.0 ? &node(k + 1) : q->n0;
-  const int nv = std::min(q->n0->nv, q->n1->nv);
-  if (nv < 2) return false;
   q->R = 2.0 * product * product * inv;       // 2 R1 R2 / (R1 + R2)
   q->inv_R = 0.5 * sum * sum * inv;           // (R1 + R2) / (2 R1 R2)
+  return std::min(q->n0->nv, q->n1->nv);
+}
+
+inline bool LaplaceTable::locate(const BridgeParams& p, double volume, Lookup* q) const {
+  if (!(volume > 0.0)) return false;
+  const int nv = locate_ratio(p, q);
+  if (nv < 2) return false;
   const double log_v = std::log(volume * (q->inv_R * q->inv_R * q->inv_R));
   const double pos = (log_v - q->n0->log_v0) * q->n0->inv_dlog_v;
   // Truncation equals floor for pos >= 0, and the clamp maps pos < 0 to 0.
@@ -481,48 +487,280 @@ double LaplaceTable::force(const BridgeParams& p, double volume, double separati
   return field_at(q, &Node::force, scaled_gap_coordinate(s, q), 2.0 * M_PI * p.gamma * q.R);
 }
 
-double LaplaceTable::volume(const BridgeParams& p, double pressure, double separation) const {
-  // Work in ln V over the table's range: the smallest volume that still
-  // exists at gap s (s_max(V) = s), then scan down from the largest volume for
-  // the first sign change of P(V, s) - P and refine it by bisection.
-  Lookup q;
-  const double R = effective_radius(p.R1, p.R2);
-  const double s = separation > 0.0 ? separation : 0.0;
-  const double v_top = kMaxVolume * R * R * R, v_bottom = kMinVolume * R * R * R;
-  // (the volume search stays inside the validity range)
-  if (!locate(p, v_top, &q) || s >= q.smax) return 0.0;
-  auto smax_of = [&](double V) { return locate(p, V, &q) ? q.smax : 0.0; };
-  double lo = std::log(v_bottom), hi = std::log(v_top);
-  if (smax_of(v_bottom) <= s) {  // bisection for s_max(V) = s
-    for (int it = 0; it < 60; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      if (smax_of(std::exp(mid)) > s) hi = mid; else lo = mid;
-    }
-    lo = hi;
+namespace {
+
+// Derivative of Basis with respect to t: the weights of each end's
+// (value, slope) in p'(t), h00' = -6 t (1 - t), h10' = (1 - t) (1 - 3t),
+// h01' = 6 t (1 - t), h11' = t (3t - 2).
+struct BasisSlope {
+  Pair at0, at1;
+  explicit BasisSlope(double t) {
+    const double u = 1.0 - t;
+    at0 = Pair{-6.0 * t * u, u * (1.0 - 3.0 * t)};
+    at1 = Pair{6.0 * t * u, t * (3.0 * t - 2.0)};
   }
-  const double log_v_min = lo, log_v_max = std::log(v_top);
-  auto excess = [&](double log_V) {  // P(V, s) - P
-    return this->pressure(p, std::exp(log_V), s) - pressure;
-  };
-  constexpr int kScan = 2 * kVolumeNodes;  // two samples per volume cell
-  double b = log_v_max, fb = excess(b);
-  if (fb == 0.0) return std::exp(b);
-  for (int n = 1; n <= kScan; ++n) {
-    const double a = log_v_max - (log_v_max - log_v_min) * n / kScan;
-    const double fa = excess(a);
-    if ((fa < 0.0) != (fb < 0.0) || fa == 0.0) {
-      double x0 = a, x1 = b, f0 = fa;
-      for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (x0 + x1);
-        const double fm = excess(mid);
-        if ((fm < 0.0) == (f0 < 0.0)) { x0 = mid; f0 = fm; } else { x1 = mid; }
+  double interpolate(Pair end0, Pair end1) const { return sum(at0 * end0 + at1 * end1); }
+};
+
+}  // namespace
+
+// The suction field of one radius-ratio blend at a fixed gap as a function
+// of L = ln(V / R^3) alone, with its analytic derivative: what volume()
+// solves. The ratio nodes, the radii and the gap are resolved once per call;
+// an evaluation then needs no logarithm (it works in L) and no lookup.
+class LaplaceTable::GapSlice {
+ public:
+  GapSlice(const Node* n0, const Node* n1, double t, double R, double inv_R, double gamma,
+           double s)
+      : n0_(n0), n1_(n1), t_(t), R_(R), s_R_(s * inv_R), scale_(-gamma * inv_R),
+        nv_(std::min(n0->nv, n1->nv)) {}
+
+  bool valid() const { return nv_ >= 2; }
+  double s_R() const { return s_R_; }
+  // L of volume grid row i (the rows of both ratio nodes coincide).
+  double row_L(int i) const { return n0_->log_v0 + i * n0_->dlog_v; }
+  int rows() const { return nv_; }
+  double R() const { return R_; }
+
+  // Rupture gap / R of volume row i (the Hermite interpolant there).
+  double row_smax(int i) const {
+    return (1.0 - t_) * n0_->rows[i].smax[0] + t_ * n1_->rows[i].smax[0];
+  }
+
+  // s_max / R at L and, if slope, d(s_max / R)/dL; the same interpolant
+  // as locate().
+  double smax(double L, double* slope) const {
+    Cell c = cell(L);
+    const VolumeRow* r0 = &n0_->rows[c.i];
+    const VolumeRow* r1 = &n1_->rows[c.i];
+    const double t0 = 1.0 - t_;
+    const Pair e0 = t0 * r0[0].smax + t_ * r1[0].smax, e1 = t0 * r0[1].smax + t_ * r1[1].smax;
+    double v = Basis(c.x).interpolate(e0, e1);
+    double d = c.extra == 0.0 ? BasisSlope(c.x).interpolate(e0, e1) * n0_->inv_dlog_v : 0.0;
+    if (c.extra != 0.0) {
+      v *= std::exp(c.extra / 3.0);
+      d = v / 3.0;
+    }
+    if (slope) *slope = d;
+    return v;
+  }
+
+  // Pressure [Pa] at L and, if slope, dP/dL at fixed gap; false if the gap
+  // is at or beyond rupture there.
+  bool pressure(double L, double* P, double* slope) const {
+    const Cell c = cell(L);
+    const VolumeRow* r0 = &n0_->rows[c.i];
+    const VolumeRow* r1 = &n1_->rows[c.i];
+    const double t0 = 1.0 - t_;
+    const Basis bx(c.x);
+    const BasisSlope dbx(c.x);
+    const Pair m0 = t0 * r0[0].smax + t_ * r1[0].smax, m1 = t0 * r0[1].smax + t_ * r1[1].smax;
+    double smax = bx.interpolate(m0, m1);
+    double dsmax = dbx.interpolate(m0, m1) * n0_->inv_dlog_v;
+    const double e = bx.interpolate(r0[0].stretch, r0[1].stretch);
+    double de = dbx.interpolate(r0[0].stretch, r0[1].stretch) * n0_->inv_dlog_v;
+    double scale = scale_, dx_dL = n0_->inv_dlog_v;
+    if (c.extra != 0.0) {  // clamped (locate()): only the scaling laws depend on L
+      smax *= std::exp(c.extra / 3.0);
+      dsmax = smax / 3.0;
+      de = 0.0;
+      dx_dL = 0.0;
+      scale *= std::exp(-0.5 * c.extra);
+    }
+    if (!(s_R_ < smax)) return false;
+    // Scaled gap coordinate (scaled_gap_coordinate) and its L-derivative:
+    // yw^2 = k^2 A / B, A = e (smax - s), B = s + e smax, so
+    // d(yw)/dL = k^2 s (e' (smax - s) + e (1 + e) smax') / (2 yw B^2).
+    constexpr double scale2 = (kGapNodes - 1) * (kGapNodes - 1);
+    const double B = s_R_ + e * smax;
+    const double yw = std::sqrt(std::max(0.0, scale2 * e * (smax - s_R_) / B));
+    const int j = std::min(static_cast<int>(yw), kGapNodes - 2);
+    // Values and w-slopes at gap nodes j, j + 1, interpolated in L (Basis)
+    // and differentiated in L (BasisSlope), both ratio nodes blended.
+    Pair g[2], gx[2];  // (value, w-slope) at j + dj
+    for (int dj = 0; dj < 2; ++dj) g[dj] = gx[dj] = Pair{0.0, 0.0};
+    const Node* nodes[2] = {n0_, n1_};
+    const double weights[2] = {t0, t_};
+    for (int n = 0; n < 2; ++n) {
+      if (weights[n] == 0.0) continue;
+      const HermiteField::Point* q = nodes[n]->suction.cell(c.i, j);
+      for (int dj = 0; dj < 2; ++dj) {
+        const HermiteField::Point& a = q[dj];
+        const HermiteField::Point& b = q[kGapNodes + dj];
+        g[dj] += weights[n] * Pair{sum(bx.at0 * a.f + bx.at1 * b.f),
+                                   sum(bx.at0 * a.fw + bx.at1 * b.fw)};
+        gx[dj] += weights[n] * Pair{sum(dbx.at0 * a.f + dbx.at1 * b.f),
+                                    sum(dbx.at0 * a.fw + dbx.at1 * b.fw)};
       }
-      return std::exp(0.5 * (x0 + x1));
     }
-    b = a;
-    fb = fa;
+    const double tw = yw - j;
+    const double F = Basis(tw).interpolate(g[0], g[1]);
+    *P = scale * F;
+    if (slope) {
+      const double F_x = Basis(tw).interpolate(gx[0], gx[1]);
+      const double F_w = BasisSlope(tw).interpolate(g[0], g[1]);
+      const double dyw = yw > 0.0 ? scale2 * s_R_ * (de * (smax - s_R_) + e * (1.0 + e) * dsmax) /
+                                        (2.0 * yw * B * B)
+                                  : 0.0;
+      double d = scale * (F_x * dx_dL + F_w * dyw);
+      if (c.extra != 0.0) d -= 0.5 * *P;
+      *slope = d;
+    }
+    return true;
   }
-  return 0.0;
+
+ private:
+  struct Cell {
+    int i;
+    double x, extra;
+  };
+  // Volume cell of L, as in locate().
+  Cell cell(double L) const {
+    const double pos = (L - n0_->log_v0) * n0_->inv_dlog_v;
+    Cell c;
+    c.i = std::clamp(static_cast<int>(pos), 0, nv_ - 2);
+    c.x = std::min(std::max(pos - c.i, 0.0), 1.0);
+    c.extra = (pos - (c.i + c.x)) * n0_->dlog_v;
+    return c;
+  }
+
+  const Node* n0_;
+  const Node* n1_;
+  double t_, R_, s_R_, scale_;
+  int nv_;
+};
+
+LaplaceTable::GapSlice LaplaceTable::slice(const BridgeParams& p, double separation) const {
+  Lookup q;
+  locate_ratio(p, &q);
+  return GapSlice(q.n0, q.n1, q.t, q.R, q.inv_R, p.gamma, separation > 0.0 ? separation : 0.0);
+}
+
+double LaplaceTable::volume(const BridgeParams& p, double pressure, double separation,
+                            double* dvolume_dpressure) const {
+  // In L = ln(V / R^3) over the validity range [ln kMinVolume, ln kMaxVolume]
+  // at fixed gap s: the largest L with P(L) = pressure. The lower end is the
+  // smallest volume that still exists at gap s (s_max(L) = s) if that lies
+  // above ln kMinVolume. Scan the volume grid rows from the top down for the
+  // first sign change of P(L) - pressure, then solve in that cell by Newton
+  // on the interpolant with its analytic derivative, kept inside the
+  // bracket (bisection where a Newton step leaves it).
+  if (dvolume_dpressure) *dvolume_dpressure = 0.0;
+  if (!std::isfinite(pressure)) return 0.0;
+  const GapSlice g = slice(p, separation);
+  if (!g.valid()) return 0.0;
+  const double L_bottom = std::log(kMinVolume), L_top = std::log(kMaxVolume);
+  auto excess = [&](double L, double* f, double* slope) {  // P(L) - pressure
+    double P = 0.0;
+    if (!g.pressure(L, &P, slope)) return false;
+    *f = P - pressure;
+    return true;
+  };
+  auto result = [&](double L, double dPdL) {
+    const double R = g.R(), V = std::exp(L) * R * R * R;
+    if (dvolume_dpressure) *dvolume_dpressure = dPdL != 0.0 ? V / dPdL : 0.0;
+    return V;
+  };
+  double f_hi = 0.0, d_hi = 0.0;
+  if (!excess(L_top, &f_hi, &d_hi)) return 0.0;  // no bridge at this gap in the range
+  if (f_hi == 0.0) return result(L_top, d_hi);
+  // Lowest L: L_bottom, or where s_max(L) = s (s_max grows with L).
+  const double s_R = g.s_R();
+  double L_min = L_bottom;
+  if (!(g.smax(L_bottom, nullptr) > s_R)) {
+    double a = L_bottom, b = L_top;  // s_max(a) <= s < s_max(b)
+    // The grid row below s first (s_max is monotone in L), then Newton in it.
+    const int r_top = g.rows() - 1;
+    for (int i = r_top; i >= 0; --i) {
+      const double Li = g.row_L(i);
+      if (Li >= b) continue;
+      if (Li <= a) break;
+      if (g.row_smax(i) > s_R) b = Li; else { a = Li; break; }
+    }
+    double L = 0.5 * (a + b);
+    for (int it = 0; it < 100 && b - a > 4e-16 * std::fabs(b); ++it) {
+      double slope = 0.0;
+      const double h = g.smax(L, &slope) - s_R;
+      if (h > 0.0) b = L; else a = L;
+      double next = slope > 0.0 ? L - h / slope : 0.5 * (a + b);
+      if (!(next > a && next < b)) next = 0.5 * (a + b);
+      if (next == L) break;
+      L = next;
+    }
+    L_min = b;  // (the smallest L found with s_max(L) > s)
+  }
+  // Scan the grid rows between L_min and L_top from the top.
+  double hi = L_top, lo = L_min, f_lo = 0.0, d_lo = 0.0;
+  bool bracketed = false;
+  for (int i = g.rows() - 1; i >= 0 && !bracketed; --i) {
+    const double Li = g.row_L(i);
+    if (Li >= hi) continue;
+    const bool last = Li <= L_min;
+    const double L = last ? L_min : Li;
+    if (!excess(L, &f_lo, &d_lo)) return 0.0;  // (cannot happen above L_min)
+    if (f_lo == 0.0) return result(L, d_lo);
+    if ((f_lo < 0.0) != (f_hi < 0.0)) {
+      lo = L;
+      bracketed = true;
+      break;
+    }
+    // Same sign at both ends, but P(L) turns inside the cell (the slopes
+    // differ in sign): two roots may lie inside, near the extremum (e.g. a
+    // target suction just below the largest one at this gap). Find where
+    // dP/dL = 0 (Illinois regula falsi on the slope) and bracket the upper
+    // root between there and the cell's top if P there crosses the target.
+    if ((d_lo < 0.0) != (d_hi < 0.0) && d_lo != 0.0 && d_hi != 0.0) {
+      double a = L, b = hi, da = d_lo, db = d_hi, f_m = f_lo, d_m = 0.0, m = L;
+      int side = 0;
+      for (int it = 0; it < 60 && b - a > 1e-13 * std::fabs(b); ++it) {
+        m = (a * db - b * da) / (db - da);
+        if (!(m > a && m < b)) m = 0.5 * (a + b);
+        if (!excess(m, &f_m, &d_m)) return 0.0;  // (cannot happen above L_min)
+        if ((f_m < 0.0) != (f_hi < 0.0)) break;  // crossed: bracket found
+        if (d_m == 0.0) break;
+        if ((d_m < 0.0) == (da < 0.0)) {
+          a = m;
+          da = d_m;
+          if (side == -1) db *= 0.5;
+          side = -1;
+        } else {
+          b = m;
+          db = d_m;
+          if (side == 1) da *= 0.5;
+          side = 1;
+        }
+      }
+      if ((f_m < 0.0) != (f_hi < 0.0) || f_m == 0.0) {
+        if (f_m == 0.0) return result(m, d_m);
+        lo = m;
+        f_lo = f_m;
+        d_lo = d_m;
+        bracketed = true;
+        break;
+      }
+    }
+    hi = L;
+    f_hi = f_lo;
+    d_hi = d_lo;
+    if (last) break;
+  }
+  if (!bracketed) return 0.0;
+  // Root in [lo, hi] (f(lo), f(hi) of opposite signs): Newton from the end
+  // with the smaller |f|, safeguarded by bisection.
+  const bool lo_negative = f_lo < 0.0;
+  double L = std::fabs(f_lo) < std::fabs(f_hi) ? lo : hi;
+  double f = L == lo ? f_lo : f_hi, d = L == lo ? d_lo : d_hi;
+  for (int it = 0; it < 100; ++it) {
+    double next = d != 0.0 ? L - f / d : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (next == L || hi - lo <= 4e-16 * std::fabs(hi)) break;
+    L = next;
+    if (!excess(L, &f, &d)) return 0.0;  // (cannot happen above L_min)
+    if (f == 0.0) break;
+    if ((f < 0.0) == lo_negative) lo = L; else hi = L;
+    if (std::fabs(d) > 0.0 && std::fabs(f / d) <= 2e-16 * std::fabs(L)) break;
+  }
+  return result(L, d);
 }
 
 }  // namespace capillary

@@ -43,8 +43,11 @@ class LaplaceTable {
   /// Volume [m^3] of the bridge with Laplace pressure P at gap s (M1 model):
   /// the largest such volume on the stable branch, i.e. the one that is also
   /// stable under pressure control; 0 if no bridge with that pressure exists
-  /// at that gap within the table's volume range.
-  double volume(const BridgeParams& p, double pressure, double separation) const;
+  /// at that gap within the table's volume range. If dvolume_dpressure is
+  /// given, it receives dV/dP [m^3/Pa] at fixed gap of the returned branch
+  /// (the analytic derivative of the interpolant), 0 where V = 0.
+  double volume(const BridgeParams& p, double pressure, double separation,
+                double* dvolume_dpressure = nullptr) const;
 
   /// Stated relative error bound of pressure/force against direct solves, in
   /// the table's validity range (doc/capillary_young_laplace.md): relative to
@@ -64,6 +67,7 @@ class LaplaceTable {
   /// diagnostics). Lengths in units of R = effective_radius.
   struct Node;
   struct Lookup;
+  class GapSlice;
 
   explicit LaplaceTable(double theta);
   ~LaplaceTable();
@@ -79,7 +83,9 @@ class LaplaceTable {
 
   const Node& node(int k) const;
   const Node& build(int k) const;
+  int locate_ratio(const BridgeParams& p, Lookup* out) const;
   bool locate(const BridgeParams& p, double volume, Lookup* out) const;
+  GapSlice slice(const BridgeParams& p, double separation) const;
 
   double theta_;
   mutable std::array<std::atomic<const Node*>, kRatioNodes> nodes_{};

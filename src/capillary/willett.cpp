@@ -60,14 +60,18 @@ double WillettFit::force(double R, double gamma, double volume,
   return scaled_force(*this, R, 1.0 / R, gamma, volume, separation);
 }
 
-double willett_force(const BridgeParams& p, double volume, double separation) {
+double willett_force(const WillettFit& fit, const BridgeParams& p, double volume,
+                     double separation) {
   // Derjaguin R = 2 R1 R2 / (R1 + R2) (bridge.h) and 1/R as two independent
   // divisions. Symmetric in R1, R2 bit for bit.
   const double product = p.R1 * p.R2, sum = p.R1 + p.R2;
   const double R = 2.0 * product / sum;
   const double inv_R = 0.5 * sum / product;
-  const WillettFit fit(p.theta);  // constexpr constructor, inlined
   return scaled_force(fit, R, inv_R, p.gamma, volume, separation);
+}
+
+double willett_force(const BridgeParams& p, double volume, double separation) {
+  return willett_force(WillettFit(p.theta), p, volume, separation);  // (constexpr fit, inlined)
 }
 
 double willett_simple_force(const BridgeParams& p, double volume,

@@ -71,6 +71,12 @@ struct WillettFit {
 /// then no longer exp(f1)).
 double willett_force(const BridgeParams& p, double volume, double separation);
 
+/// willett_force() with the fit for p.theta built beforehand (fit must be
+/// WillettFit(p.theta)): the same result bit for bit, without rebuilding
+/// the fit's coefficients per call.
+double willett_force(const WillettFit& fit, const BridgeParams& p, double volume,
+                     double separation);
+
 /// Willett's simple approximation (doc/physics.md section 1):
 ///   F = 2 pi R gamma cos(theta) / (1 + 1.05 s^ + 2.5 s^^2),  s^ = s sqrt(R/V).
 /// At s <= 0 the s = 0 value 2 pi R gamma cos(theta). Attractive magnitude in

@@ -202,6 +202,123 @@ TEST(LaplaceTableTest, VolumeInvertsPressure) {
   EXPECT_EQ(table.volume(p, -1e9, 1e-5), 0.0);  // no bridge sustains this suction
 }
 
+// The volume search of the first LaplaceTable::volume (before the Newton
+// solve), on the public lookups: ln V from the top of the validity range down
+// to the smallest volume that exists at gap s, two samples per volume cell,
+// the first sign change of P(V, s) - P bisected. The reference volume() must
+// agree with.
+double scanned_volume(const LaplaceTable& table, const BridgeParams& p, double pressure,
+                      double separation) {
+  const double R = effective_radius(p.R1, p.R2);
+  const double s = separation > 0.0 ? separation : 0.0;
+  const double v_top = LaplaceTable::kMaxVolume * R * R * R;
+  const double v_bottom = LaplaceTable::kMinVolume * R * R * R;
+  if (s >= table.max_separation(p, v_top)) return 0.0;
+  double lo = std::log(v_bottom), hi = std::log(v_top);
+  if (table.max_separation(p, v_bottom) <= s) {
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (table.max_separation(p, std::exp(mid)) > s) hi = mid; else lo = mid;
+    }
+    lo = hi;
+  }
+  const double log_v_min = lo, log_v_max = std::log(v_top);
+  auto excess = [&](double log_V) { return table.pressure(p, std::exp(log_V), s) - pressure; };
+  constexpr int kScan = 82;
+  double b = log_v_max, fb = excess(b);
+  if (fb == 0.0) return std::exp(b);
+  for (int n = 1; n <= kScan; ++n) {
+    const double a = log_v_max - (log_v_max - log_v_min) * n / kScan;
+    const double fa = excess(a);
+    if ((fa < 0.0) != (fb < 0.0) || fa == 0.0) {
+      double x0 = a, x1 = b, f0 = fa;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (x0 + x1);
+        const double fm = excess(mid);
+        if ((fm < 0.0) == (f0 < 0.0)) { x0 = mid; f0 = fm; } else { x1 = mid; }
+      }
+      return std::exp(0.5 * (x0 + x1));
+    }
+    b = a;
+    fb = fa;
+  }
+  return 0.0;
+}
+
+// Random bridges (fixed seed) over the validity range, and target pressures
+// from bridges at the same gap (so that most have a solution) or drawn at
+// random (some have none): volume() finds what the scan finds, to round-off,
+// and its dV/dP matches a central difference of the interpolant. (Of 24 000
+// such draws at six angles, the scan missed 16 genuine roots and agreed on
+// every other to 1e-13.)
+TEST(LaplaceTableTest, VolumeAgreesWithScanAndDerivativeWithDifferences) {
+  std::mt19937 rng(8u);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double l0 = std::log(LaplaceTable::kMinVolume), l1 = std::log(LaplaceTable::kMaxVolume);
+  double worst_V = 0.0, worst_d = 0.0;
+  int found = 0, none = 0, missed_by_scan = 0;
+  for (double theta : {0.0, 20.0 * kDeg, 60.0 * kDeg}) {
+    const LaplaceTable& table = LaplaceTable::for_contact_angle(theta);
+    for (int n = 0; n < 150; ++n) {
+      const double r = 1.0 + 0.3 * uniform(rng);
+      const BridgeParams p{0.9e-3, 0.9e-3 * r, theta, 0.05};
+      const double R = effective_radius(p.R1, p.R2);
+      const double V0 = std::exp(l0 + (l1 - l0) * uniform(rng)) * R * R * R;
+      const double s = 0.95 * uniform(rng) * table.max_separation(p, V0);
+      const double P = n % 5 == 4 ? -p.gamma / R * std::exp(8.0 * uniform(rng))
+                                  : table.pressure(p, V0, s) * (1.0 + 0.02 * (uniform(rng) - 0.5));
+      double dVdP = -1.0;
+      const double V = table.volume(p, P, s, &dVdP);
+      const double ref = scanned_volume(table, p, P, s);
+      if (V == 0.0) {
+        EXPECT_EQ(ref, 0.0) << "theta " << theta << " n " << n;
+        EXPECT_EQ(dVdP, 0.0);
+        ++none;
+        continue;
+      }
+      if (ref == 0.0) {
+        // The scan's samples (half a volume cell apart) can miss two roots
+        // close to the largest suction at this gap; volume() looks for the
+        // turn of P inside a cell. A genuine root, then:
+        EXPECT_NEAR(table.pressure(p, V, s) / P, 1.0, 1e-11) << "theta " << theta << " n " << n;
+        ++missed_by_scan;
+        continue;
+      }
+      ++found;
+      worst_V = std::max(worst_V, std::fabs(V / ref - 1.0));
+      EXPECT_NEAR(V / ref, 1.0, 1e-11) << "theta " << theta << " n " << n;
+      EXPECT_NEAR(table.pressure(p, V, s) / P, 1.0, 1e-11);
+      // Central difference of P(V) at fixed gap, away from the cell edges'
+      // slope kinks: step 1e-6 in ln V.
+      const double h = 1e-6 * V;
+      const double dPdV = (table.pressure(p, V + h, s) - table.pressure(p, V - h, s)) / (2.0 * h);
+      const double err = std::fabs(dVdP * dPdV - 1.0);
+      worst_d = std::max(worst_d, err);
+      EXPECT_LT(err, 1e-4) << "theta " << theta << " n " << n << " V/R^3 " << V / (R * R * R);
+    }
+  }
+  EXPECT_GT(found, 300);
+  EXPECT_GT(none, 10);
+  std::printf("[ table    ] volume(): %d found (%d missed by the scan), %d none; worst rel. "
+              "change vs scan %.1e, dV/dP vs difference %.1e\n",
+              found, missed_by_scan, none, worst_V, worst_d);
+}
+
+TEST(LaplaceTableTest, VolumeDerivativeAtTheEnds) {
+  const LaplaceTable& table = LaplaceTable::for_contact_angle(0.0);
+  const BridgeParams p{1e-3, 1e-3, 0.0, 0.05};
+  double d = 1.0;
+  EXPECT_EQ(table.volume(p, -1e9, 1e-5, &d), 0.0);  // no bridge sustains this suction
+  EXPECT_EQ(d, 0.0);
+  EXPECT_EQ(table.volume(p, -100.0, 1.0, &d), 0.0);  // gap beyond every bridge
+  EXPECT_EQ(d, 0.0);
+  // At contact the suction falls with volume: dV/dP > 0.
+  const double V = 1e-2 * 1e-9;
+  const double P = table.pressure(p, V, 0.0);
+  EXPECT_NEAR(table.volume(p, P, 0.0, &d) / V, 1.0, 1e-12);
+  EXPECT_GT(d, 0.0);
+}
+
 TEST(LaplaceTableTest, SharedPerContactAngleAndThreadSafe) {
   const double theta = 12.5 * kDeg;
   const LaplaceTable* a = &LaplaceTable::for_contact_angle(theta);
