@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <filesystem>
+#include <string>
 #include <random>
 #include <vector>
 
@@ -277,12 +279,30 @@ void BM_LaplaceTableNodeBuild(benchmark::State& state) {
   const double theta = capillary::degrees_to_radians(12.5);
   const capillary::BridgeParams p{1e-3, 1.001e-3, theta, 0.05};
   for (auto _ : state) {
-    capillary::LaplaceTable table(theta);
+    capillary::LaplaceTable table(theta, "");  // (no on-disk cache)
     benchmark::DoNotOptimize(table.pressure(p, 1e-12, 1e-6));
     if (table.built_nodes() != 2) state.SkipWithError("expected two ratio nodes");
   }
 }
 BENCHMARK(BM_LaplaceTableNodeBuild)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The same two nodes read from the on-disk cache (a directory of its own
+// under the system's temporary directory, filled before timing).
+void BM_LaplaceTableNodeLoad(benchmark::State& state) {
+  const double theta = capillary::degrees_to_radians(12.5);
+  const capillary::BridgeParams p{1e-3, 1.001e-3, theta, 0.05};
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "liquid-table-bench-cache").string();
+  capillary::LaplaceTable(theta, dir).pressure(p, 1e-12, 1e-6);  // fills the cache
+  for (auto _ : state) {
+    capillary::LaplaceTable table(theta, dir);
+    benchmark::DoNotOptimize(table.pressure(p, 1e-12, 1e-6));
+    if (table.loaded_nodes() != 2) state.SkipWithError("expected two nodes from the cache");
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+}
+BENCHMARK(BM_LaplaceTableNodeLoad)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -34,7 +34,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <map>
+#include <thread>
+#include <type_traits>
+
+#include <unistd.h>
 
 #include "capillary/young_laplace.h"
 
@@ -304,7 +314,136 @@ std::unique_ptr<LaplaceTable::Node> build_node(double theta, double c) {
   return node;
 }
 
+// ---- On-disk cache of built nodes (doc/capillary_young_laplace.md, "Cache").
+//
+// One file per (build fingerprint, contact angle, ratio node): a header and
+// the node's bytes as built (Node is trivially copyable and zero-initialised
+// before it is filled, so its padding is zero too). A node read back is
+// therefore the node a fresh build gives, bit for bit, as long as the code
+// and the compiler that build it are the same: the fingerprint
+// (LIQUID_TABLE_BUILD_HASH, src/capillary/CMakeLists.txt) hashes the sources
+// of the build (laplace_table, young_laplace, toroidal, bridge.h), the
+// compiler and its flags. Files are written under a unique temporary name
+// and renamed into place (atomic on POSIX), so ranks and runs writing the
+// same node at once never expose a partial file; any header mismatch, short
+// read or checksum failure counts as a miss (the node is built and the file
+// rewritten).
+
+#ifndef LIQUID_TABLE_BUILD_HASH
+// Built outside CMake: a fingerprint of this compilation only.
+#define LIQUID_TABLE_BUILD_HASH __VERSION__ " " __DATE__ " " __TIME__
+#endif
+
+constexpr std::uint64_t kCacheFormat = 1;  // bump when the file layout changes
+
+std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 1469598103934665603ull) {
+  const auto* b = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  return h;
+}
+
+std::uint64_t build_fingerprint() {
+  static const std::uint64_t h = [] {
+    const char* text = LIQUID_TABLE_BUILD_HASH;
+    std::uint64_t v = fnv1a(text, std::strlen(text));
+    const std::uint64_t layout[] = {kCacheFormat, sizeof(LaplaceTable::Node), kVolumeNodes,
+                                    kVolumeMargin, kGapNodes};
+    return fnv1a(layout, sizeof layout, v);
+  }();
+  return h;
+}
+
+struct CacheHeader {
+  char magic[8];
+  std::uint64_t fingerprint;
+  std::uint64_t theta_bits;
+  std::uint64_t node;
+  std::uint64_t size;
+  std::uint64_t checksum;  // of the node's bytes
+};
+
+std::uint64_t bits_of(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+CacheHeader cache_header(double theta, int k) {
+  CacheHeader h{};
+  std::memcpy(h.magic, "LIQLAPT", 8);
+  h.fingerprint = build_fingerprint();
+  h.theta_bits = bits_of(theta);
+  h.node = static_cast<std::uint64_t>(k);
+  h.size = sizeof(LaplaceTable::Node);
+  return h;
+}
+
+std::filesystem::path cache_file(const std::string& dir, double theta, int k) {
+  char name[96];
+  std::snprintf(name, sizeof name, "node-%016llx-%016llx-%02d.bin",
+                static_cast<unsigned long long>(build_fingerprint()),
+                static_cast<unsigned long long>(bits_of(theta)), k);
+  return std::filesystem::path(dir) / name;
+}
+
+static_assert(std::is_trivially_copyable<LaplaceTable::Node>::value,
+              "the cache stores nodes as bytes");
+
+std::unique_ptr<LaplaceTable::Node> load_node(const std::string& dir, double theta, int k) {
+  std::ifstream in(cache_file(dir, theta, k), std::ios::binary);
+  if (!in) return nullptr;
+  CacheHeader h{}, want = cache_header(theta, k);
+  if (!in.read(reinterpret_cast<char*>(&h), sizeof h)) return nullptr;
+  want.checksum = h.checksum;
+  if (std::memcmp(&h, &want, sizeof h) != 0) return nullptr;
+  auto node = std::make_unique<LaplaceTable::Node>();
+  if (!in.read(reinterpret_cast<char*>(node.get()), sizeof(LaplaceTable::Node))) return nullptr;
+  if (in.peek() != std::char_traits<char>::eof()) return nullptr;  // longer than a node
+  if (fnv1a(node.get(), sizeof(LaplaceTable::Node)) != h.checksum) return nullptr;
+  return node;
+}
+
+void store_node(const std::string& dir, double theta, int k, const LaplaceTable::Node& node) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::filesystem::path target = cache_file(dir, theta, k);
+  static std::atomic<unsigned> serial{0};
+  char suffix[96];
+  std::snprintf(suffix, sizeof suffix, ".tmp-%ld-%zx-%u", static_cast<long>(getpid()),
+                std::hash<std::thread::id>()(std::this_thread::get_id()), serial++);
+  std::filesystem::path tmp = target;
+  tmp += suffix;
+  CacheHeader h = cache_header(theta, k);
+  h.checksum = fnv1a(&node, sizeof node);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return;
+    out.write(reinterpret_cast<const char*>(&h), sizeof h);
+    out.write(reinterpret_cast<const char*>(&node), sizeof node);
+    out.close();
+    if (!out) {
+      std::filesystem::remove(tmp, ec);
+      return;
+    }
+  }
+  std::filesystem::rename(tmp, target, ec);  // atomic replace; a reader sees old or new
+  if (ec) std::filesystem::remove(tmp, ec);
+}
+
 }  // namespace
+
+std::string LaplaceTable::default_cache_directory() {
+  const char* env = std::getenv("LIQUID_TABLE_CACHE");
+  if (env) {
+    if (*env == '\0' || std::strcmp(env, "off") == 0 || std::strcmp(env, "0") == 0) return "";
+    return env;
+  }
+  const char* xdg = std::getenv("XDG_CACHE_HOME");
+  if (xdg && *xdg == '/') return std::string(xdg) + "/liggghts-liquid/laplace-table";
+  const char* home = std::getenv("HOME");
+  if (home && *home == '/') return std::string(home) + "/.cache/liggghts-liquid/laplace-table";
+  return "";
+}
 
 // Everything a lookup needs after locating (p, V): the two ratio nodes and
 // their weights, the scale R, the volume cell with its Hermite basis, and
@@ -323,7 +462,10 @@ struct LaplaceTable::Lookup {
   double stretch = 0.0; // gap stretch e(v) at the clamped volume
 };
 
-LaplaceTable::LaplaceTable(double theta) : theta_(theta) {
+LaplaceTable::LaplaceTable(double theta) : LaplaceTable(theta, default_cache_directory()) {}
+
+LaplaceTable::LaplaceTable(double theta, std::string cache_directory)
+    : theta_(theta), cache_directory_(std::move(cache_directory)) {
   for (auto& n : nodes_) n.store(nullptr, std::memory_order_relaxed);
 }
 
@@ -354,7 +496,15 @@ const LaplaceTable::Node& LaplaceTable::build(int k) const {
   std::lock_guard<std::mutex> lock(build_mutex_);
   const Node* p = nodes_[k].load(std::memory_order_relaxed);
   if (!p) {
-    owned_.push_back(build_node(theta_, ratio_node(k)));
+    std::unique_ptr<Node> built;
+    if (!cache_directory_.empty()) built = load_node(cache_directory_, theta_, k);
+    if (built) {
+      loaded_.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      built = build_node(theta_, ratio_node(k));
+      if (!cache_directory_.empty()) store_node(cache_directory_, theta_, k, *built);
+    }
+    owned_.push_back(std::move(built));
     p = owned_.back().get();
     nodes_[k].store(p, std::memory_order_release);
   }
@@ -555,61 +705,101 @@ class LaplaceTable::GapSlice {
     const Basis bx(c.x);
     const BasisSlope dbx(c.x);
     const Pair m0 = t0 * r0[0].smax + t_ * r1[0].smax, m1 = t0 * r0[1].smax + t_ * r1[1].smax;
-    double smax = bx.interpolate(m0, m1);
-    double dsmax = dbx.interpolate(m0, m1) * n0_->inv_dlog_v;
-    const double e = bx.interpolate(r0[0].stretch, r0[1].stretch);
-    double de = dbx.interpolate(r0[0].stretch, r0[1].stretch) * n0_->inv_dlog_v;
-    double scale = scale_, dx_dL = n0_->inv_dlog_v;
+    Curve k;
+    k.smax = bx.interpolate(m0, m1);
+    k.dsmax = dbx.interpolate(m0, m1) * n0_->inv_dlog_v;
+    k.e = bx.interpolate(r0[0].stretch, r0[1].stretch);
+    k.de = dbx.interpolate(r0[0].stretch, r0[1].stretch) * n0_->inv_dlog_v;
+    k.scale = scale_;
+    k.dx_dL = n0_->inv_dlog_v;
     if (c.extra != 0.0) {  // clamped (locate()): only the scaling laws depend on L
-      smax *= std::exp(c.extra / 3.0);
-      dsmax = smax / 3.0;
-      de = 0.0;
-      dx_dL = 0.0;
-      scale *= std::exp(-0.5 * c.extra);
+      k.smax *= std::exp(c.extra / 3.0);
+      k.dsmax = k.smax / 3.0;
+      k.de = 0.0;
+      k.dx_dL = 0.0;
+      k.scale *= std::exp(-0.5 * c.extra);
+      k.clamped = true;
     }
-    if (!(s_R_ < smax)) return false;
-    // Scaled gap coordinate (scaled_gap_coordinate) and its L-derivative:
-    // yw^2 = k^2 A / B, A = e (smax - s), B = s + e smax, so
-    // d(yw)/dL = k^2 s (e' (smax - s) + e (1 + e) smax') / (2 yw B^2).
-    constexpr double scale2 = (kGapNodes - 1) * (kGapNodes - 1);
-    const double B = s_R_ + e * smax;
-    const double yw = std::sqrt(std::max(0.0, scale2 * e * (smax - s_R_) / B));
-    const int j = std::min(static_cast<int>(yw), kGapNodes - 2);
     // Values and w-slopes at gap nodes j, j + 1, interpolated in L (Basis)
-    // and differentiated in L (BasisSlope), both ratio nodes blended.
-    Pair g[2], gx[2];  // (value, w-slope) at j + dj
-    for (int dj = 0; dj < 2; ++dj) g[dj] = gx[dj] = Pair{0.0, 0.0};
-    const Node* nodes[2] = {n0_, n1_};
-    const double weights[2] = {t0, t_};
-    for (int n = 0; n < 2; ++n) {
-      if (weights[n] == 0.0) continue;
-      const HermiteField::Point* q = nodes[n]->suction.cell(c.i, j);
+    // and differentiated in L (BasisSlope).
+    return at_gap(k, [&](const HermiteField::Point* q, Pair* g, Pair* gx) {
       for (int dj = 0; dj < 2; ++dj) {
         const HermiteField::Point& a = q[dj];
         const HermiteField::Point& b = q[kGapNodes + dj];
-        g[dj] += weights[n] * Pair{sum(bx.at0 * a.f + bx.at1 * b.f),
-                                   sum(bx.at0 * a.fw + bx.at1 * b.fw)};
-        gx[dj] += weights[n] * Pair{sum(dbx.at0 * a.f + dbx.at1 * b.f),
-                                    sum(dbx.at0 * a.fw + dbx.at1 * b.fw)};
+        g[dj] = Pair{sum(bx.at0 * a.f + bx.at1 * b.f), sum(bx.at0 * a.fw + bx.at1 * b.fw)};
+        gx[dj] = Pair{sum(dbx.at0 * a.f + dbx.at1 * b.f), sum(dbx.at0 * a.fw + dbx.at1 * b.fw)};
+      }
+    }, c.i, P, slope);
+  }
+
+  // pressure() at L = row_L(i), read off the grid data (the interpolant's
+  // values and L-slopes there) without the L-interpolation.
+  bool row_pressure(int i, double* P, double* slope) const {
+    const double t0 = 1.0 - t_;
+    const Pair m = t0 * n0_->rows[i].smax + t_ * n1_->rows[i].smax;
+    Curve k;
+    k.smax = m[0];
+    k.dsmax = m[1] * n0_->inv_dlog_v;
+    k.e = n0_->rows[i].stretch[0];
+    k.de = n0_->rows[i].stretch[1] * n0_->inv_dlog_v;
+    k.scale = scale_;
+    k.dx_dL = n0_->inv_dlog_v;
+    return at_gap(k, [](const HermiteField::Point* q, Pair* g, Pair* gx) {
+      for (int dj = 0; dj < 2; ++dj) {
+        g[dj] = Pair{q[dj].f[0], q[dj].fw[0]};
+        gx[dj] = Pair{q[dj].f[1], q[dj].fw[1]};
+      }
+    }, i, P, slope);
+  }
+
+ private:
+  // The L-dependent quantities at one L: s_max / R, the gap stretch e, the
+  // output scale and their L-derivatives (dx_dL: of the cell position).
+  struct Curve {
+    double smax, dsmax, e, de, scale, dx_dL;
+    bool clamped = false;
+  };
+
+  // The gap part of a pressure evaluation: the scaled gap coordinate yw
+  // (scaled_gap_coordinate) and its L-derivative, yw^2 = k^2 A / B with
+  // A = e (smax - s), B = s + e smax, so
+  //   d(yw)/dL = k^2 s (e' (smax - s) + e (1 + e) smax') / (2 yw B^2);
+  // gather(point, g, gx) gives one ratio node's (value, w-slope) pairs at gap
+  // nodes j, j + 1 (g) and their L-derivatives (gx) from its cell (i, j).
+  template <class Gather>
+  bool at_gap(const Curve& k, Gather gather, int i, double* P, double* slope) const {
+    if (!(s_R_ < k.smax)) return false;
+    constexpr double scale2 = (kGapNodes - 1) * (kGapNodes - 1);
+    const double B = s_R_ + k.e * k.smax;
+    const double yw = std::sqrt(std::max(0.0, scale2 * k.e * (k.smax - s_R_) / B));
+    const int j = std::min(static_cast<int>(yw), kGapNodes - 2);
+    Pair g[2], gx[2];
+    gather(n0_->suction.cell(i, j), g, gx);
+    if (t_ > 0.0) {  // blend the second ratio node in
+      Pair h[2], hx[2];
+      gather(n1_->suction.cell(i, j), h, hx);
+      const double t0 = 1.0 - t_;
+      for (int dj = 0; dj < 2; ++dj) {
+        g[dj] = t0 * g[dj] + t_ * h[dj];
+        gx[dj] = t0 * gx[dj] + t_ * hx[dj];
       }
     }
     const double tw = yw - j;
-    const double F = Basis(tw).interpolate(g[0], g[1]);
-    *P = scale * F;
+    *P = k.scale * Basis(tw).interpolate(g[0], g[1]);
     if (slope) {
       const double F_x = Basis(tw).interpolate(gx[0], gx[1]);
       const double F_w = BasisSlope(tw).interpolate(g[0], g[1]);
-      const double dyw = yw > 0.0 ? scale2 * s_R_ * (de * (smax - s_R_) + e * (1.0 + e) * dsmax) /
-                                        (2.0 * yw * B * B)
-                                  : 0.0;
-      double d = scale * (F_x * dx_dL + F_w * dyw);
-      if (c.extra != 0.0) d -= 0.5 * *P;
+      const double dyw =
+          yw > 0.0 ? scale2 * s_R_ * (k.de * (k.smax - s_R_) + k.e * (1.0 + k.e) * k.dsmax) /
+                         (2.0 * yw * B * B)
+                   : 0.0;
+      double d = k.scale * (F_x * k.dx_dL + F_w * dyw);
+      if (k.clamped) d -= 0.5 * *P;  // u ~ V^(-1/2) outside the range
       *slope = d;
     }
     return true;
   }
 
- private:
   struct Cell {
     int i;
     double x, extra;
@@ -642,17 +832,19 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
   // at fixed gap s: the largest L with P(L) = pressure. The lower end is the
   // smallest volume that still exists at gap s (s_max(L) = s) if that lies
   // above ln kMinVolume. Scan the volume grid rows from the top down for the
-  // first sign change of P(L) - pressure, then solve in that cell by Newton
-  // on the interpolant with its analytic derivative, kept inside the
-  // bracket (bisection where a Newton step leaves it).
+  // first sign change of f = P(L) - pressure (or a turn of P inside a cell
+  // that crosses the target), then solve in that cell by Newton on the
+  // interpolant with its analytic derivative, kept inside the bracket.
   if (dvolume_dpressure) *dvolume_dpressure = 0.0;
   if (!std::isfinite(pressure)) return 0.0;
   const GapSlice g = slice(p, separation);
   if (!g.valid()) return 0.0;
+  constexpr int kBottomRow = kVolumeMargin, kTopRow = kVolumeMargin + kVolumeNodes - 1;
   const double L_bottom = std::log(kMinVolume), L_top = std::log(kMaxVolume);
-  auto excess = [&](double L, double* f, double* slope) {  // P(L) - pressure
+  // f and dP/dL at L, or at grid row `row` (>= 0) whose L it is.
+  auto excess = [&](double L, int row, double* f, double* slope) {
     double P = 0.0;
-    if (!g.pressure(L, &P, slope)) return false;
+    if (!(row >= 0 ? g.row_pressure(row, &P, slope) : g.pressure(L, &P, slope))) return false;
     *f = P - pressure;
     return true;
   };
@@ -661,22 +853,15 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
     if (dvolume_dpressure) *dvolume_dpressure = dPdL != 0.0 ? V / dPdL : 0.0;
     return V;
   };
-  double f_hi = 0.0, d_hi = 0.0;
-  if (!excess(L_top, &f_hi, &d_hi)) return 0.0;  // no bridge at this gap in the range
+  const bool rows_cover_top = kTopRow < g.rows();  // (else the top is an extrapolation)
+  double hi = L_top, f_hi = 0.0, d_hi = 0.0;
+  if (!excess(L_top, rows_cover_top ? kTopRow : -1, &f_hi, &d_hi))
+    return 0.0;  // no bridge at this gap in the range
   if (f_hi == 0.0) return result(L_top, d_hi);
-  // Lowest L: L_bottom, or where s_max(L) = s (s_max grows with L).
-  const double s_R = g.s_R();
-  double L_min = L_bottom;
-  if (!(g.smax(L_bottom, nullptr) > s_R)) {
-    double a = L_bottom, b = L_top;  // s_max(a) <= s < s_max(b)
-    // The grid row below s first (s_max is monotone in L), then Newton in it.
-    const int r_top = g.rows() - 1;
-    for (int i = r_top; i >= 0; --i) {
-      const double Li = g.row_L(i);
-      if (Li >= b) continue;
-      if (Li <= a) break;
-      if (g.row_smax(i) > s_R) b = Li; else { a = Li; break; }
-    }
+  // Smallest L with s_max(L) > s in (a, b), s_max(a) <= s < s_max(b): Newton
+  // on the monotone s_max(L), bracketed.
+  auto rupture_volume = [&](double a, double b) {
+    const double s_R = g.s_R();
     double L = 0.5 * (a + b);
     for (int it = 0; it < 100 && b - a > 4e-16 * std::fabs(b); ++it) {
       double slope = 0.0;
@@ -687,17 +872,21 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
       if (next == L) break;
       L = next;
     }
-    L_min = b;  // (the smallest L found with s_max(L) > s)
-  }
-  // Scan the grid rows between L_min and L_top from the top.
-  double hi = L_top, lo = L_min, f_lo = 0.0, d_lo = 0.0;
+    return b;
+  };
+  double lo = 0.0, f_lo = 0.0, d_lo = 0.0;
   bool bracketed = false;
-  for (int i = g.rows() - 1; i >= 0 && !bracketed; --i) {
-    const double Li = g.row_L(i);
-    if (Li >= hi) continue;
-    const bool last = Li <= L_min;
-    const double L = last ? L_min : Li;
-    if (!excess(L, &f_lo, &d_lo)) return 0.0;  // (cannot happen above L_min)
+  for (int i = std::min(kTopRow, g.rows()) - 1; i >= kBottomRow - 1 && !bracketed; --i) {
+    // Lower end of this step: row i, or the bottom of the range, or where
+    // the bridge ruptures at gap s.
+    bool last = i < kBottomRow;
+    double L = last ? L_bottom : g.row_L(i);
+    if (!last && L >= hi) continue;
+    if (!excess(L, last ? -1 : i, &f_lo, &d_lo)) {  // ruptured at L: the end lies above
+      L = rupture_volume(L, hi);
+      last = true;
+      if (!excess(L, -1, &f_lo, &d_lo)) return 0.0;  // (s_max(L) > s: cannot happen)
+    }
     if (f_lo == 0.0) return result(L, d_lo);
     if ((f_lo < 0.0) != (f_hi < 0.0)) {
       lo = L;
@@ -715,7 +904,7 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
       for (int it = 0; it < 60 && b - a > 1e-13 * std::fabs(b); ++it) {
         m = (a * db - b * da) / (db - da);
         if (!(m > a && m < b)) m = 0.5 * (a + b);
-        if (!excess(m, &f_m, &d_m)) return 0.0;  // (cannot happen above L_min)
+        if (!excess(m, -1, &f_m, &d_m)) return 0.0;  // (cannot happen above L)
         if ((f_m < 0.0) != (f_hi < 0.0)) break;  // crossed: bracket found
         if (d_m == 0.0) break;
         if ((d_m < 0.0) == (da < 0.0)) {
@@ -730,8 +919,8 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
           side = 1;
         }
       }
-      if ((f_m < 0.0) != (f_hi < 0.0) || f_m == 0.0) {
-        if (f_m == 0.0) return result(m, d_m);
+      if (f_m == 0.0) return result(m, d_m);
+      if ((f_m < 0.0) != (f_hi < 0.0)) {
         lo = m;
         f_lo = f_m;
         d_lo = d_m;
@@ -739,26 +928,31 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
         break;
       }
     }
+    if (last) break;
     hi = L;
     f_hi = f_lo;
     d_hi = d_lo;
-    if (last) break;
   }
   if (!bracketed) return 0.0;
-  // Root in [lo, hi] (f(lo), f(hi) of opposite signs): Newton from the end
-  // with the smaller |f|, safeguarded by bisection.
+  // Root in [lo, hi] (f(lo), f(hi) of opposite signs): Newton from the
+  // secant point, safeguarded by bisection; once a step is below 1e-8 in
+  // ln V it is the last (quadratic convergence: the error after it is ~1e-16).
   const bool lo_negative = f_lo < 0.0;
-  double L = std::fabs(f_lo) < std::fabs(f_hi) ? lo : hi;
-  double f = L == lo ? f_lo : f_hi, d = L == lo ? d_lo : d_hi;
+  double L = (lo * f_hi - hi * f_lo) / (f_hi - f_lo), f = 0.0, d = 0.0;
+  if (!(L > lo && L < hi)) L = 0.5 * (lo + hi);
   for (int it = 0; it < 100; ++it) {
-    double next = d != 0.0 ? L - f / d : 0.5 * (lo + hi);
+    if (!excess(L, -1, &f, &d)) return 0.0;  // (cannot happen above L_min)
+    if (f == 0.0) break;
+    if ((f < 0.0) == lo_negative) lo = L; else hi = L;
+    const double step = d != 0.0 ? f / d : 0.0;
+    double next = L - step;
+    if (d != 0.0 && std::fabs(step) < 1e-8 && next >= lo && next <= hi) {
+      L = next;
+      break;
+    }
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     if (next == L || hi - lo <= 4e-16 * std::fabs(hi)) break;
     L = next;
-    if (!excess(L, &f, &d)) return 0.0;  // (cannot happen above L_min)
-    if (f == 0.0) break;
-    if ((f < 0.0) == lo_negative) lo = L; else hi = L;
-    if (std::fabs(d) > 0.0 && std::fabs(f / d) <= 2e-16 * std::fabs(L)) break;
   }
   return result(L, d);
 }

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "capillary/bridge.h"
@@ -17,7 +18,8 @@ namespace capillary {
 /// Fast per-contact lookups backed by young_laplace.h. Thread-safe lazy
 /// construction; lookups do not allocate and take no lock once the needed
 /// radius-ratio nodes exist (first use of a new radius ratio builds one or two
-/// nodes under a mutex, about 0.2-0.9 s each).
+/// nodes under a mutex, about 0.2-0.9 s each, or reads them from the on-disk
+/// cache in well under a millisecond, bit for bit the same).
 ///
 /// Conventions (doc/capillary_young_laplace.md):
 /// - symmetric in R1 <-> R2; s < 0 gives the contact (s = 0) value;
@@ -69,14 +71,28 @@ class LaplaceTable {
   struct Lookup;
   class GapSlice;
 
+  /// A table for contact angle theta with the default node cache
+  /// (default_cache_directory()).
   explicit LaplaceTable(double theta);
+  /// ... with nodes cached in cache_directory ("" : no cache).
+  LaplaceTable(double theta, std::string cache_directory);
+
+  /// Where built radius-ratio nodes are kept between runs
+  /// (doc/capillary_young_laplace.md, "Cache"): $LIQUID_TABLE_CACHE if set
+  /// ("", "0" or "off": no cache), else $XDG_CACHE_HOME/liggghts-liquid/
+  /// laplace-table, else $HOME/.cache/liggghts-liquid/laplace-table; "" if
+  /// none of these is set.
+  static std::string default_cache_directory();
+  const std::string& cache_directory() const { return cache_directory_; }
   ~LaplaceTable();
   LaplaceTable(const LaplaceTable&) = delete;
   LaplaceTable& operator=(const LaplaceTable&) = delete;
 
   double contact_angle() const { return theta_; }
-  /// Number of radius-ratio nodes built so far.
+  /// Number of radius-ratio nodes built so far (computed or read from the cache).
   int built_nodes() const;
+  /// How many of them were read from the on-disk cache.
+  int loaded_nodes() const { return loaded_.load(std::memory_order_relaxed); }
 
  private:
   static constexpr int kRatioNodes = 17;  // ratio nodes c_k = (k h)^3, h = 0.05
@@ -88,6 +104,8 @@ class LaplaceTable {
   GapSlice slice(const BridgeParams& p, double separation) const;
 
   double theta_;
+  std::string cache_directory_;
+  mutable std::atomic<int> loaded_{0};
   mutable std::array<std::atomic<const Node*>, kRatioNodes> nodes_{};
   mutable std::vector<std::unique_ptr<Node>> owned_;  // guarded by build_mutex_
   mutable std::mutex build_mutex_;

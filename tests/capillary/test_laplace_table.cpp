@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <random>
 #include <thread>
 #include <vector>
@@ -334,6 +337,142 @@ TEST(LaplaceTableTest, SharedPerContactAngleAndThreadSafe) {
   t1.join();
   EXPECT_EQ(results[0], results[1]);
   EXPECT_EQ(a->built_nodes(), 2);  // (its build time: bench/, BM_LaplaceTableNodeBuild)
+}
+
+// ---- On-disk node cache (doc/capillary_young_laplace.md, "Cache").
+
+// A fresh directory under the system's temporary directory, removed at the end.
+struct TemporaryDirectory {
+  std::filesystem::path path;
+  TemporaryDirectory() {
+    std::random_device rd;
+    path = std::filesystem::temp_directory_path() /
+           ("liquid-table-test-" + std::to_string(rd()) + "-" + std::to_string(rd()));
+  }
+  ~TemporaryDirectory() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::vector<std::filesystem::path> files() const {
+    std::vector<std::filesystem::path> out;
+    if (std::filesystem::exists(path))
+      for (const auto& e : std::filesystem::directory_iterator(path)) out.push_back(e.path());
+    return out;
+  }
+};
+
+// Every lookup of b equals a's bit for bit, at points across both ratio
+// nodes' volume and gap range, and the M1 inverse too.
+void expect_identical_lookups(const LaplaceTable& a, const LaplaceTable& b, const BridgeParams& p) {
+  const double R = effective_radius(p.R1, p.R2);
+  for (int i = 0; i <= 40; ++i) {
+    const double V = std::exp(std::log(1e-7) + std::log(0.5 / 1e-7) * i / 40.0) * R * R * R;
+    const double smax = a.max_separation(p, V);
+    ASSERT_EQ(smax, b.max_separation(p, V)) << i;
+    for (double x : {0.0, 0.2, 0.7, 0.97}) {
+      const double s = x * smax;
+      ASSERT_EQ(a.pressure(p, V, s), b.pressure(p, V, s)) << i << " " << x;
+      ASSERT_EQ(a.force(p, V, s), b.force(p, V, s)) << i << " " << x;
+      const double P = a.pressure(p, V, s);
+      double da = 0.0, db = 0.0;
+      ASSERT_EQ(a.volume(p, P, s, &da), b.volume(p, P, s, &db));
+      ASSERT_EQ(da, db);
+    }
+  }
+}
+
+TEST(LaplaceTableCache, ReadBackNodesAreTheFreshBuildBitForBit) {
+  TemporaryDirectory dir;
+  const double theta = 17.0 * kDeg;
+  const BridgeParams p{1e-3, 1.07e-3, theta, 0.05};  // between two ratio nodes
+  LaplaceTable fresh(theta, "");
+  EXPECT_EQ(fresh.pressure(p, 1e-11, 0.0) < 0.0, true);
+  EXPECT_TRUE(dir.files().empty());  // no cache: nothing written
+  LaplaceTable writer(theta, dir.path.string());
+  writer.pressure(p, 1e-11, 0.0);
+  EXPECT_EQ(writer.built_nodes(), 2);
+  EXPECT_EQ(writer.loaded_nodes(), 0);
+  ASSERT_EQ(dir.files().size(), 2u);  // one file per node, no temporary left
+  LaplaceTable reader(theta, dir.path.string());
+  reader.pressure(p, 1e-11, 0.0);
+  EXPECT_EQ(reader.loaded_nodes(), 2);
+  expect_identical_lookups(fresh, reader, p);
+  // Another contact angle: other files, no false hits.
+  LaplaceTable other(theta * (1.0 + 1e-15), dir.path.string());
+  other.pressure(p, 1e-11, 0.0);
+  EXPECT_EQ(other.loaded_nodes(), 0);
+  EXPECT_EQ(dir.files().size(), 4u);
+}
+
+TEST(LaplaceTableCache, DamagedFilesAreRebuiltAndReplaced) {
+  TemporaryDirectory dir;
+  const double theta = 23.0 * kDeg;
+  const BridgeParams p{1e-3, 1e-3, theta, 0.05};  // one ratio node
+  LaplaceTable writer(theta, dir.path.string());
+  writer.pressure(p, 1e-11, 0.0);
+  ASSERT_EQ(dir.files().size(), 1u);
+  const auto file = dir.files()[0];
+  const auto size = std::filesystem::file_size(file);
+  {  // flip one byte of the node's data: the checksum no longer matches
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(size / 2));
+    f.put('\x5a');
+  }
+  LaplaceTable after_flip(theta, dir.path.string());
+  after_flip.pressure(p, 1e-11, 0.0);
+  EXPECT_EQ(after_flip.loaded_nodes(), 0);
+  expect_identical_lookups(writer, after_flip, p);
+  std::filesystem::resize_file(file, size / 3);  // truncated (e.g. a full disk)
+  LaplaceTable after_cut(theta, dir.path.string());
+  after_cut.pressure(p, 1e-11, 0.0);
+  EXPECT_EQ(after_cut.loaded_nodes(), 0);
+  EXPECT_EQ(std::filesystem::file_size(file), size);  // rewritten whole
+  LaplaceTable reader(theta, dir.path.string());
+  reader.pressure(p, 1e-11, 0.0);
+  EXPECT_EQ(reader.loaded_nodes(), 1);
+  expect_identical_lookups(writer, reader, p);
+}
+
+TEST(LaplaceTableCache, ConcurrentWritersOfTheSameNode) {
+  // Two tables (as two ranks or runs would) build and store the same node at
+  // once: both get the same data, the file is whole, no temporary remains.
+  TemporaryDirectory dir;
+  const double theta = 29.0 * kDeg;
+  const BridgeParams p{1e-3, 1e-3, theta, 0.05};
+  LaplaceTable a(theta, dir.path.string()), b(theta, dir.path.string());
+  std::thread ta([&] { a.pressure(p, 1e-11, 0.0); });
+  std::thread tb([&] { b.pressure(p, 1e-11, 0.0); });
+  ta.join();
+  tb.join();
+  ASSERT_EQ(dir.files().size(), 1u);
+  LaplaceTable reader(theta, dir.path.string());
+  reader.pressure(p, 1e-11, 0.0);
+  EXPECT_EQ(reader.loaded_nodes(), 1);
+  expect_identical_lookups(a, reader, p);
+  expect_identical_lookups(b, reader, p);
+}
+
+TEST(LaplaceTableCache, DirectoryFromTheEnvironment) {
+  const char* saved = std::getenv("LIQUID_TABLE_CACHE");
+  const std::string saved_value = saved ? saved : "";
+  for (const char* off : {"off", "0", ""}) {
+    setenv("LIQUID_TABLE_CACHE", off, 1);
+    EXPECT_EQ(LaplaceTable::default_cache_directory(), "") << off;
+    EXPECT_EQ(LaplaceTable(0.1).cache_directory(), "");
+  }
+  setenv("LIQUID_TABLE_CACHE", "some/where", 1);
+  EXPECT_EQ(LaplaceTable::default_cache_directory(), "some/where");
+  unsetenv("LIQUID_TABLE_CACHE");
+  const char* xdg = std::getenv("XDG_CACHE_HOME");
+  const char* home = std::getenv("HOME");
+  if (xdg && *xdg == '/') {
+    EXPECT_EQ(LaplaceTable::default_cache_directory(),
+              std::string(xdg) + "/liggghts-liquid/laplace-table");
+  } else if (home && *home == '/') {
+    EXPECT_EQ(LaplaceTable::default_cache_directory(),
+              std::string(home) + "/.cache/liggghts-liquid/laplace-table");
+  }
+  if (saved) setenv("LIQUID_TABLE_CACHE", saved_value.c_str(), 1);
 }
 
 }  // namespace
