@@ -19,6 +19,7 @@
 #include "capillary/rupture.h"
 #include "capillary/willett.h"
 #include "liquid_bridge_contact.h"
+#include "../tests/capillary/scanned_volume.h"
 
 namespace {
 
@@ -185,43 +186,8 @@ void BM_LaplaceTableVolume(benchmark::State& state) {
 BENCHMARK(BM_LaplaceTableVolume);
 
 // The search volume() replaced (scan of ln V, bisection; on the public
-// lookups, as tests/capillary/test_laplace_table.cpp's reference): the
-// "before" of bench/TABLE_LEVERS.md, measured in the same invocation.
-double scanned_volume(const capillary::LaplaceTable& table, const capillary::BridgeParams& p,
-                      double pressure, double s) {
-  const double R = capillary::effective_radius(p.R1, p.R2);
-  const double v_top = capillary::LaplaceTable::kMaxVolume * R * R * R;
-  const double v_bottom = capillary::LaplaceTable::kMinVolume * R * R * R;
-  if (s >= table.max_separation(p, v_top)) return 0.0;
-  double lo = std::log(v_bottom), hi = std::log(v_top);
-  if (table.max_separation(p, v_bottom) <= s) {
-    for (int it = 0; it < 60; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      if (table.max_separation(p, std::exp(mid)) > s) hi = mid; else lo = mid;
-    }
-    lo = hi;
-  }
-  const double log_v_min = lo, log_v_max = std::log(v_top);
-  auto excess = [&](double log_V) { return table.pressure(p, std::exp(log_V), s) - pressure; };
-  double b = log_v_max, fb = excess(b);
-  for (int n = 1; n <= 82; ++n) {
-    const double a = log_v_max - (log_v_max - log_v_min) * n / 82;
-    const double fa = excess(a);
-    if ((fa < 0.0) != (fb < 0.0) || fa == 0.0) {
-      double x0 = a, x1 = b, f0 = fa;
-      for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (x0 + x1);
-        const double fm = excess(mid);
-        if ((fm < 0.0) == (f0 < 0.0)) { x0 = mid; f0 = fm; } else { x1 = mid; }
-      }
-      return std::exp(0.5 * (x0 + x1));
-    }
-    b = a;
-    fb = fa;
-  }
-  return 0.0;
-}
-
+// lookups, tests/capillary/scanned_volume.h): the "before" of
+// bench/TABLE_LEVERS.md, measured in the same invocation.
 void BM_LaplaceTableVolumeScan(benchmark::State& state) {
   const auto& ts = pressure_targets();
   const auto& table =
@@ -229,7 +195,7 @@ void BM_LaplaceTableVolumeScan(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const PressureTarget& c = ts[i++ & (kContacts - 1)];
-    benchmark::DoNotOptimize(scanned_volume(table, c.params, c.pressure, c.separation));
+    benchmark::DoNotOptimize(capillary::scanned_volume(table, c.params, c.pressure, c.separation));
   }
 }
 BENCHMARK(BM_LaplaceTableVolumeScan);
