@@ -8,13 +8,18 @@
 
 #include <cmath>
 #include <cstddef>
+#include <filesystem>
+#include <string>
 #include <random>
 #include <vector>
 
 #include "capillary/bridge.h"
+#include "capillary/capillary_force.h"
 #include "capillary/laplace_table.h"
 #include "capillary/rupture.h"
 #include "capillary/willett.h"
+#include "liquid_bridge_contact.h"
+#include "../tests/capillary/scanned_volume.h"
 
 namespace {
 
@@ -144,6 +149,94 @@ void BM_LaplaceTableForce(benchmark::State& state) {
 }
 BENCHMARK(BM_LaplaceTableForce);
 
+// M1's inverse lookup: the volume with a given pressure at a given gap, with
+// dV/dP (pressures of random bridges of the table's range, perturbed by 1 %).
+struct PressureTarget {
+  capillary::BridgeParams params;
+  double pressure;
+  double separation;
+};
+const std::vector<PressureTarget>& pressure_targets() {
+  static const std::vector<PressureTarget> list = [] {
+    const auto& table =
+        capillary::LaplaceTable::for_contact_angle(capillary::degrees_to_radians(kThetaDeg));
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+    std::vector<PressureTarget> out;
+    for (const Contact& c : laplace_contacts())
+      out.push_back({c.params, table.pressure(c.params, c.volume, c.separation) * (1.0 + jitter(rng)),
+                     c.separation});
+    return out;
+  }();
+  return list;
+}
+
+void BM_LaplaceTableVolume(benchmark::State& state) {
+  const auto& ts = pressure_targets();
+  const auto& table =
+      capillary::LaplaceTable::for_contact_angle(capillary::degrees_to_radians(kThetaDeg));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const PressureTarget& c = ts[i++ & (kContacts - 1)];
+    double dVdP = 0.0;
+    benchmark::DoNotOptimize(table.volume(c.params, c.pressure, c.separation, &dVdP));
+    benchmark::DoNotOptimize(dVdP);
+  }
+}
+BENCHMARK(BM_LaplaceTableVolume);
+
+// The search volume() replaced (scan of ln V, bisection; on the public
+// lookups, tests/capillary/scanned_volume.h): the "before" of
+// bench/TABLE_LEVERS.md, measured in the same invocation.
+void BM_LaplaceTableVolumeScan(benchmark::State& state) {
+  const auto& ts = pressure_targets();
+  const auto& table =
+      capillary::LaplaceTable::for_contact_angle(capillary::degrees_to_radians(kThetaDeg));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const PressureTarget& c = ts[i++ & (kContacts - 1)];
+    benchmark::DoNotOptimize(capillary::scanned_volume(table, c.params, c.pressure, c.separation));
+  }
+}
+BENCHMARK(BM_LaplaceTableVolumeScan);
+
+// The pair loop's call per separated bridge, LiquidBridgeContact::force (one
+// atom type; Lian's rupture law), against the body it replaced: params(),
+// the cube root of s_c, and capillary_force's dispatch (for the laplace law
+// with the table's lookup by contact angle).
+liquid::LiquidBridgeContact make_contact(capillary::ForceLaw law) {
+  liquid::LiquidBridgeContact contact;
+  contact.set_laws(law, capillary::RuptureLaw::Lian);
+  const double angles[2] = {0.0, capillary::degrees_to_radians(kThetaDeg)};
+  contact.configure(0.05, angles, 1);
+  return contact;
+}
+
+double previous_contact_force(const liquid::LiquidBridgeContact& contact, const Contact& c) {
+  const capillary::BridgeParams p = contact.params(1, 1, c.params.R1, c.params.R2);
+  if (c.separation <= 0.0)
+    return capillary::capillary_force(contact.force_law(), p, c.volume, 0.0, HUGE_VAL);
+  const double s_c = capillary::rupture_distance(contact.rupture_law(), p, c.volume);
+  return capillary::capillary_force(contact.force_law(), p, c.volume, c.separation, s_c);
+}
+
+template <capillary::ForceLaw law, bool previous>
+void BM_ContactForce(benchmark::State& state) {
+  const auto& cs = law == capillary::ForceLaw::Laplace ? laplace_contacts() : contacts();
+  const liquid::LiquidBridgeContact contact = make_contact(law);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Contact& c = cs[i++ & (kContacts - 1)];
+    benchmark::DoNotOptimize(
+        previous ? previous_contact_force(contact, c)
+                 : contact.force(1, 1, c.params.R1, c.params.R2, c.volume, c.separation));
+  }
+}
+BENCHMARK(BM_ContactForce<capillary::ForceLaw::Willett, true>)->Name("BM_ContactForceWillettBefore");
+BENCHMARK(BM_ContactForce<capillary::ForceLaw::Willett, false>)->Name("BM_ContactForceWillett");
+BENCHMARK(BM_ContactForce<capillary::ForceLaw::Laplace, true>)->Name("BM_ContactForceLaplaceBefore");
+BENCHMARK(BM_ContactForce<capillary::ForceLaw::Laplace, false>)->Name("BM_ContactForceLaplace");
+
 // First use of a new contact angle: the build of the two radius-ratio nodes
 // a near-monodisperse pair needs (target: well under 2 s per node; this was
 // a wall-clock assertion in tests/capillary/test_laplace_table.cpp). Each
@@ -152,12 +245,30 @@ void BM_LaplaceTableNodeBuild(benchmark::State& state) {
   const double theta = capillary::degrees_to_radians(12.5);
   const capillary::BridgeParams p{1e-3, 1.001e-3, theta, 0.05};
   for (auto _ : state) {
-    capillary::LaplaceTable table(theta);
+    capillary::LaplaceTable table(theta, "");  // (no on-disk cache)
     benchmark::DoNotOptimize(table.pressure(p, 1e-12, 1e-6));
     if (table.built_nodes() != 2) state.SkipWithError("expected two ratio nodes");
   }
 }
 BENCHMARK(BM_LaplaceTableNodeBuild)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The same two nodes read from the on-disk cache (a directory of its own
+// under the system's temporary directory, filled before timing).
+void BM_LaplaceTableNodeLoad(benchmark::State& state) {
+  const double theta = capillary::degrees_to_radians(12.5);
+  const capillary::BridgeParams p{1e-3, 1.001e-3, theta, 0.05};
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "liquid-table-bench-cache").string();
+  capillary::LaplaceTable(theta, dir).pressure(p, 1e-12, 1e-6);  // fills the cache
+  for (auto _ : state) {
+    capillary::LaplaceTable table(theta, dir);
+    benchmark::DoNotOptimize(table.pressure(p, 1e-12, 1e-6));
+    if (table.loaded_nodes() != 2) state.SkipWithError("expected two nodes from the cache");
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+}
+BENCHMARK(BM_LaplaceTableNodeLoad)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -34,7 +34,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <map>
+#include <thread>
+#include <type_traits>
+
+#include <unistd.h>
 
 #include "capillary/young_laplace.h"
 
@@ -304,7 +314,136 @@ std::unique_ptr<LaplaceTable::Node> build_node(double theta, double c) {
   return node;
 }
 
+// ---- On-disk cache of built nodes (doc/capillary_young_laplace.md, "Cache").
+//
+// One file per (build fingerprint, contact angle, ratio node): a header and
+// the node's bytes as built (Node is trivially copyable and zero-initialised
+// before it is filled, so its padding is zero too). A node read back is
+// therefore the node a fresh build gives, bit for bit, as long as the code
+// and the compiler that build it are the same: the fingerprint
+// (LIQUID_TABLE_BUILD_HASH, src/capillary/CMakeLists.txt) hashes the sources
+// of the build (laplace_table, young_laplace, toroidal, bridge.h), the
+// compiler and its flags. Files are written under a unique temporary name
+// and renamed into place (atomic on POSIX), so ranks and runs writing the
+// same node at once never expose a partial file; any header mismatch, short
+// read or checksum failure counts as a miss (the node is built and the file
+// rewritten).
+
+#ifndef LIQUID_TABLE_BUILD_HASH
+// Built outside CMake: a fingerprint of this compilation only.
+#define LIQUID_TABLE_BUILD_HASH __VERSION__ " " __DATE__ " " __TIME__
+#endif
+
+constexpr std::uint64_t kCacheFormat = 1;  // bump when the file layout changes
+
+std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 1469598103934665603ull) {
+  const auto* b = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  return h;
+}
+
+std::uint64_t build_fingerprint() {
+  static const std::uint64_t h = [] {
+    const char* text = LIQUID_TABLE_BUILD_HASH;
+    std::uint64_t v = fnv1a(text, std::strlen(text));
+    const std::uint64_t layout[] = {kCacheFormat, sizeof(LaplaceTable::Node), kVolumeNodes,
+                                    kVolumeMargin, kGapNodes};
+    return fnv1a(layout, sizeof layout, v);
+  }();
+  return h;
+}
+
+struct CacheHeader {
+  char magic[8];
+  std::uint64_t fingerprint;
+  std::uint64_t theta_bits;
+  std::uint64_t node;
+  std::uint64_t size;
+  std::uint64_t checksum;  // of the node's bytes
+};
+
+std::uint64_t bits_of(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+CacheHeader cache_header(double theta, int k) {
+  CacheHeader h{};
+  std::memcpy(h.magic, "LIQLAPT", 8);
+  h.fingerprint = build_fingerprint();
+  h.theta_bits = bits_of(theta);
+  h.node = static_cast<std::uint64_t>(k);
+  h.size = sizeof(LaplaceTable::Node);
+  return h;
+}
+
+std::filesystem::path cache_file(const std::string& dir, double theta, int k) {
+  char name[96];
+  std::snprintf(name, sizeof name, "node-%016llx-%016llx-%02d.bin",
+                static_cast<unsigned long long>(build_fingerprint()),
+                static_cast<unsigned long long>(bits_of(theta)), k);
+  return std::filesystem::path(dir) / name;
+}
+
+static_assert(std::is_trivially_copyable<LaplaceTable::Node>::value,
+              "the cache stores nodes as bytes");
+
+std::unique_ptr<LaplaceTable::Node> load_node(const std::string& dir, double theta, int k) {
+  std::ifstream in(cache_file(dir, theta, k), std::ios::binary);
+  if (!in) return nullptr;
+  CacheHeader h{}, want = cache_header(theta, k);
+  if (!in.read(reinterpret_cast<char*>(&h), sizeof h)) return nullptr;
+  want.checksum = h.checksum;
+  if (std::memcmp(&h, &want, sizeof h) != 0) return nullptr;
+  auto node = std::make_unique<LaplaceTable::Node>();
+  if (!in.read(reinterpret_cast<char*>(node.get()), sizeof(LaplaceTable::Node))) return nullptr;
+  if (in.peek() != std::char_traits<char>::eof()) return nullptr;  // longer than a node
+  if (fnv1a(node.get(), sizeof(LaplaceTable::Node)) != h.checksum) return nullptr;
+  return node;
+}
+
+void store_node(const std::string& dir, double theta, int k, const LaplaceTable::Node& node) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::filesystem::path target = cache_file(dir, theta, k);
+  static std::atomic<unsigned> serial{0};
+  char suffix[96];
+  std::snprintf(suffix, sizeof suffix, ".tmp-%ld-%zx-%u", static_cast<long>(getpid()),
+                std::hash<std::thread::id>()(std::this_thread::get_id()), serial++);
+  std::filesystem::path tmp = target;
+  tmp += suffix;
+  CacheHeader h = cache_header(theta, k);
+  h.checksum = fnv1a(&node, sizeof node);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return;
+    out.write(reinterpret_cast<const char*>(&h), sizeof h);
+    out.write(reinterpret_cast<const char*>(&node), sizeof node);
+    out.close();
+    if (!out) {
+      std::filesystem::remove(tmp, ec);
+      return;
+    }
+  }
+  std::filesystem::rename(tmp, target, ec);  // atomic replace; a reader sees old or new
+  if (ec) std::filesystem::remove(tmp, ec);
+}
+
 }  // namespace
+
+std::string LaplaceTable::default_cache_directory() {
+  const char* env = std::getenv("LIQUID_TABLE_CACHE");
+  if (env) {
+    if (*env == '\0' || std::strcmp(env, "off") == 0 || std::strcmp(env, "0") == 0) return "";
+    return env;
+  }
+  const char* xdg = std::getenv("XDG_CACHE_HOME");
+  if (xdg && *xdg == '/') return std::string(xdg) + "/liggghts-liquid/laplace-table";
+  const char* home = std::getenv("HOME");
+  if (home && *home == '/') return std::string(home) + "/.cache/liggghts-liquid/laplace-table";
+  return "";
+}
 
 // Everything a lookup needs after locating (p, V): the two ratio nodes and
 // their weights, the scale R, the volume cell with its Hermite basis, and
@@ -323,7 +462,10 @@ struct LaplaceTable::Lookup {
   double stretch = 0.0; // gap stretch e(v) at the clamped volume
 };
 
-LaplaceTable::LaplaceTable(double theta) : theta_(theta) {
+LaplaceTable::LaplaceTable(double theta) : LaplaceTable(theta, default_cache_directory()) {}
+
+LaplaceTable::LaplaceTable(double theta, std::string cache_directory)
+    : theta_(theta), cache_directory_(std::move(cache_directory)) {
   for (auto& n : nodes_) n.store(nullptr, std::memory_order_relaxed);
 }
 
@@ -354,17 +496,26 @@ const LaplaceTable::Node& LaplaceTable::build(int k) const {
   std::lock_guard<std::mutex> lock(build_mutex_);
   const Node* p = nodes_[k].load(std::memory_order_relaxed);
   if (!p) {
-    owned_.push_back(build_node(theta_, ratio_node(k)));
+    std::unique_ptr<Node> built;
+    if (!cache_directory_.empty()) built = load_node(cache_directory_, theta_, k);
+    if (built) {
+      loaded_.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      built = build_node(theta_, ratio_node(k));
+      if (!cache_directory_.empty()) store_node(cache_directory_, theta_, k, *built);
+    }
+    owned_.push_back(std::move(built));
     p = owned_.back().get();
     nodes_[k].store(p, std::memory_order_release);
   }
   return *p;
 }
 
-inline bool LaplaceTable::locate(const BridgeParams& p, double volume, Lookup* q) const {
+// The radius-ratio part of locate(): the two ratio nodes and their weight,
+// R and 1 / R; returns the number of volume rows both nodes hold.
+inline int LaplaceTable::locate_ratio(const BridgeParams& p, Lookup* q) const {
   static_assert(kRatioNodes == kRatioIntervals + 1, "ratio grid");
   static_assert(kMaxRadiusRatio < 3.1, "c_max must lie inside the last ratio node");
-  if (!(volume > 0.0)) return false;
   const double lo = std::min(p.R1, p.R2), hi = std::max(p.R1, p.R2);
   const double sum = lo + hi, product = lo * hi;
   const double inv = 1.0 / (sum * product);  // the only division here
@@ -375,10 +526,15 @@ inline bool LaplaceTable::locate(const BridgeParams& p, double volume, Lookup* q
   q->t = (c - kRatioNodeValues[k]) * kInverseRatioSpacing[k];
   q->n0 = &node(k);
   q->n1 = q->t > 0.0 ? &node(k + 1) : q->n0;
-  const int nv = std::min(q->n0->nv, q->n1->nv);
-  if (nv < 2) return false;
   q->R = 2.0 * product * product * inv;       // 2 R1 R2 / (R1 + R2)
   q->inv_R = 0.5 * sum * sum * inv;           // (R1 + R2) / (2 R1 R2)
+  return std::min(q->n0->nv, q->n1->nv);
+}
+
+inline bool LaplaceTable::locate(const BridgeParams& p, double volume, Lookup* q) const {
+  if (!(volume > 0.0)) return false;
+  const int nv = locate_ratio(p, q);
+  if (nv < 2) return false;
   const double log_v = std::log(volume * (q->inv_R * q->inv_R * q->inv_R));
   const double pos = (log_v - q->n0->log_v0) * q->n0->inv_dlog_v;
   // Truncation equals floor for pos >= 0, and the clamp maps pos < 0 to 0.
@@ -481,48 +637,324 @@ double LaplaceTable::force(const BridgeParams& p, double volume, double separati
   return field_at(q, &Node::force, scaled_gap_coordinate(s, q), 2.0 * M_PI * p.gamma * q.R);
 }
 
-double LaplaceTable::volume(const BridgeParams& p, double pressure, double separation) const {
-  // Work in ln V over the table's range: the smallest volume that still
-  // exists at gap s (s_max(V) = s), then scan down from the largest volume for
-  // the first sign change of P(V, s) - P and refine it by bisection.
-  Lookup q;
-  const double R = effective_radius(p.R1, p.R2);
-  const double s = separation > 0.0 ? separation : 0.0;
-  const double v_top = kMaxVolume * R * R * R, v_bottom = kMinVolume * R * R * R;
-  // (the volume search stays inside the validity range)
-  if (!locate(p, v_top, &q) || s >= q.smax) return 0.0;
-  auto smax_of = [&](double V) { return locate(p, V, &q) ? q.smax : 0.0; };
-  double lo = std::log(v_bottom), hi = std::log(v_top);
-  if (smax_of(v_bottom) <= s) {  // bisection for s_max(V) = s
-    for (int it = 0; it < 60; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      if (smax_of(std::exp(mid)) > s) hi = mid; else lo = mid;
-    }
-    lo = hi;
+namespace {
+
+// Derivative of Basis with respect to t: the weights of each end's
+// (value, slope) in p'(t), h00' = -6 t (1 - t), h10' = (1 - t) (1 - 3t),
+// h01' = 6 t (1 - t), h11' = t (3t - 2).
+struct BasisSlope {
+  Pair at0, at1;
+  explicit BasisSlope(double t) {
+    const double u = 1.0 - t;
+    at0 = Pair{-6.0 * t * u, u * (1.0 - 3.0 * t)};
+    at1 = Pair{6.0 * t * u, t * (3.0 * t - 2.0)};
   }
-  const double log_v_min = lo, log_v_max = std::log(v_top);
-  auto excess = [&](double log_V) {  // P(V, s) - P
-    return this->pressure(p, std::exp(log_V), s) - pressure;
-  };
-  constexpr int kScan = 2 * kVolumeNodes;  // two samples per volume cell
-  double b = log_v_max, fb = excess(b);
-  if (fb == 0.0) return std::exp(b);
-  for (int n = 1; n <= kScan; ++n) {
-    const double a = log_v_max - (log_v_max - log_v_min) * n / kScan;
-    const double fa = excess(a);
-    if ((fa < 0.0) != (fb < 0.0) || fa == 0.0) {
-      double x0 = a, x1 = b, f0 = fa;
-      for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (x0 + x1);
-        const double fm = excess(mid);
-        if ((fm < 0.0) == (f0 < 0.0)) { x0 = mid; f0 = fm; } else { x1 = mid; }
+  double interpolate(Pair end0, Pair end1) const { return sum(at0 * end0 + at1 * end1); }
+};
+
+}  // namespace
+
+// The suction field of one radius-ratio blend at a fixed gap as a function
+// of L = ln(V / R^3) alone, with its analytic derivative: what volume()
+// solves. The ratio nodes, the radii and the gap are resolved once per call;
+// an evaluation then needs no logarithm (it works in L) and no lookup.
+class LaplaceTable::GapSlice {
+ public:
+  GapSlice(const Node* n0, const Node* n1, double t, double R, double inv_R, double gamma,
+           double s)
+      : n0_(n0), n1_(n1), t_(t), R_(R), s_R_(s * inv_R), scale_(-gamma * inv_R),
+        nv_(std::min(n0->nv, n1->nv)) {}
+
+  bool valid() const { return nv_ >= 2; }
+  double s_R() const { return s_R_; }
+  // L of volume grid row i (the rows of both ratio nodes coincide).
+  double row_L(int i) const { return n0_->log_v0 + i * n0_->dlog_v; }
+  int rows() const { return nv_; }
+  double R() const { return R_; }
+
+  // Rupture gap / R of volume row i (the Hermite interpolant there).
+  double row_smax(int i) const {
+    return (1.0 - t_) * n0_->rows[i].smax[0] + t_ * n1_->rows[i].smax[0];
+  }
+
+  // s_max / R at L and, if slope, d(s_max / R)/dL; the same interpolant
+  // as locate().
+  double smax(double L, double* slope) const {
+    Cell c = cell(L);
+    const VolumeRow* r0 = &n0_->rows[c.i];
+    const VolumeRow* r1 = &n1_->rows[c.i];
+    const double t0 = 1.0 - t_;
+    const Pair e0 = t0 * r0[0].smax + t_ * r1[0].smax, e1 = t0 * r0[1].smax + t_ * r1[1].smax;
+    double v = Basis(c.x).interpolate(e0, e1);
+    double d = c.extra == 0.0 ? BasisSlope(c.x).interpolate(e0, e1) * n0_->inv_dlog_v : 0.0;
+    if (c.extra != 0.0) {
+      v *= std::exp(c.extra / 3.0);
+      d = v / 3.0;
+    }
+    if (slope) *slope = d;
+    return v;
+  }
+
+  // Pressure [Pa] at L and, if slope, dP/dL at fixed gap; false if the gap
+  // is at or beyond rupture there.
+  bool pressure(double L, double* P, double* slope) const {
+    const Cell c = cell(L);
+    const VolumeRow* r0 = &n0_->rows[c.i];
+    const VolumeRow* r1 = &n1_->rows[c.i];
+    const double t0 = 1.0 - t_;
+    const Basis bx(c.x);
+    const BasisSlope dbx(c.x);
+    const Pair m0 = t0 * r0[0].smax + t_ * r1[0].smax, m1 = t0 * r0[1].smax + t_ * r1[1].smax;
+    Curve k;
+    k.smax = bx.interpolate(m0, m1);
+    k.dsmax = dbx.interpolate(m0, m1) * n0_->inv_dlog_v;
+    k.e = bx.interpolate(r0[0].stretch, r0[1].stretch);
+    k.de = dbx.interpolate(r0[0].stretch, r0[1].stretch) * n0_->inv_dlog_v;
+    k.scale = scale_;
+    k.dx_dL = n0_->inv_dlog_v;
+    if (c.extra != 0.0) {  // clamped (locate()): only the scaling laws depend on L
+      k.smax *= std::exp(c.extra / 3.0);
+      k.dsmax = k.smax / 3.0;
+      k.de = 0.0;
+      k.dx_dL = 0.0;
+      k.scale *= std::exp(-0.5 * c.extra);
+      k.clamped = true;
+    }
+    // Values and w-slopes at gap nodes j, j + 1, interpolated in L (Basis)
+    // and differentiated in L (BasisSlope).
+    return at_gap(k, [&](const HermiteField::Point* q, Pair* g, Pair* gx) {
+      for (int dj = 0; dj < 2; ++dj) {
+        const HermiteField::Point& a = q[dj];
+        const HermiteField::Point& b = q[kGapNodes + dj];
+        g[dj] = Pair{sum(bx.at0 * a.f + bx.at1 * b.f), sum(bx.at0 * a.fw + bx.at1 * b.fw)};
+        gx[dj] = Pair{sum(dbx.at0 * a.f + dbx.at1 * b.f), sum(dbx.at0 * a.fw + dbx.at1 * b.fw)};
       }
-      return std::exp(0.5 * (x0 + x1));
-    }
-    b = a;
-    fb = fa;
+    }, c.i, P, slope);
   }
-  return 0.0;
+
+  // pressure() at L = row_L(i), read off the grid data (the interpolant's
+  // values and L-slopes there) without the L-interpolation.
+  bool row_pressure(int i, double* P, double* slope) const {
+    const double t0 = 1.0 - t_;
+    const Pair m = t0 * n0_->rows[i].smax + t_ * n1_->rows[i].smax;
+    Curve k;
+    k.smax = m[0];
+    k.dsmax = m[1] * n0_->inv_dlog_v;
+    k.e = n0_->rows[i].stretch[0];
+    k.de = n0_->rows[i].stretch[1] * n0_->inv_dlog_v;
+    k.scale = scale_;
+    k.dx_dL = n0_->inv_dlog_v;
+    return at_gap(k, [](const HermiteField::Point* q, Pair* g, Pair* gx) {
+      for (int dj = 0; dj < 2; ++dj) {
+        g[dj] = Pair{q[dj].f[0], q[dj].fw[0]};
+        gx[dj] = Pair{q[dj].f[1], q[dj].fw[1]};
+      }
+    }, i, P, slope);
+  }
+
+ private:
+  // The L-dependent quantities at one L: s_max / R, the gap stretch e, the
+  // output scale and their L-derivatives (dx_dL: of the cell position).
+  struct Curve {
+    double smax, dsmax, e, de, scale, dx_dL;
+    bool clamped = false;
+  };
+
+  // The gap part of a pressure evaluation: the scaled gap coordinate yw
+  // (scaled_gap_coordinate) and its L-derivative, yw^2 = k^2 A / B with
+  // A = e (smax - s), B = s + e smax, so
+  //   d(yw)/dL = k^2 s (e' (smax - s) + e (1 + e) smax') / (2 yw B^2);
+  // gather(point, g, gx) gives one ratio node's (value, w-slope) pairs at gap
+  // nodes j, j + 1 (g) and their L-derivatives (gx) from its cell (i, j).
+  template <class Gather>
+  bool at_gap(const Curve& k, Gather gather, int i, double* P, double* slope) const {
+    if (!(s_R_ < k.smax)) return false;
+    constexpr double scale2 = (kGapNodes - 1) * (kGapNodes - 1);
+    const double B = s_R_ + k.e * k.smax;
+    const double yw = std::sqrt(std::max(0.0, scale2 * k.e * (k.smax - s_R_) / B));
+    const int j = std::min(static_cast<int>(yw), kGapNodes - 2);
+    Pair g[2], gx[2];
+    gather(n0_->suction.cell(i, j), g, gx);
+    if (t_ > 0.0) {  // blend the second ratio node in
+      Pair h[2], hx[2];
+      gather(n1_->suction.cell(i, j), h, hx);
+      const double t0 = 1.0 - t_;
+      for (int dj = 0; dj < 2; ++dj) {
+        g[dj] = t0 * g[dj] + t_ * h[dj];
+        gx[dj] = t0 * gx[dj] + t_ * hx[dj];
+      }
+    }
+    const double tw = yw - j;
+    *P = k.scale * Basis(tw).interpolate(g[0], g[1]);
+    if (slope) {
+      const double F_x = Basis(tw).interpolate(gx[0], gx[1]);
+      const double F_w = BasisSlope(tw).interpolate(g[0], g[1]);
+      const double dyw =
+          yw > 0.0 ? scale2 * s_R_ * (k.de * (k.smax - s_R_) + k.e * (1.0 + k.e) * k.dsmax) /
+                         (2.0 * yw * B * B)
+                   : 0.0;
+      double d = k.scale * (F_x * k.dx_dL + F_w * dyw);
+      if (k.clamped) d -= 0.5 * *P;  // u ~ V^(-1/2) outside the range
+      *slope = d;
+    }
+    return true;
+  }
+
+  struct Cell {
+    int i;
+    double x, extra;
+  };
+  // Volume cell of L, as in locate().
+  Cell cell(double L) const {
+    const double pos = (L - n0_->log_v0) * n0_->inv_dlog_v;
+    Cell c;
+    c.i = std::clamp(static_cast<int>(pos), 0, nv_ - 2);
+    c.x = std::min(std::max(pos - c.i, 0.0), 1.0);
+    c.extra = (pos - (c.i + c.x)) * n0_->dlog_v;
+    return c;
+  }
+
+  const Node* n0_;
+  const Node* n1_;
+  double t_, R_, s_R_, scale_;
+  int nv_;
+};
+
+LaplaceTable::GapSlice LaplaceTable::slice(const BridgeParams& p, double separation) const {
+  Lookup q;
+  locate_ratio(p, &q);
+  return GapSlice(q.n0, q.n1, q.t, q.R, q.inv_R, p.gamma, separation > 0.0 ? separation : 0.0);
+}
+
+double LaplaceTable::volume(const BridgeParams& p, double pressure, double separation,
+                            double* dvolume_dpressure) const {
+  // In L = ln(V / R^3) over the validity range [ln kMinVolume, ln kMaxVolume]
+  // at fixed gap s: the largest L with P(L) = pressure. The lower end is the
+  // smallest volume that still exists at gap s (s_max(L) = s) if that lies
+  // above ln kMinVolume. Scan the volume grid rows from the top down for the
+  // first sign change of f = P(L) - pressure (or a turn of P inside a cell
+  // that crosses the target), then solve in that cell by Newton on the
+  // interpolant with its analytic derivative, kept inside the bracket.
+  if (dvolume_dpressure) *dvolume_dpressure = 0.0;
+  if (!std::isfinite(pressure)) return 0.0;
+  const GapSlice g = slice(p, separation);
+  if (!g.valid()) return 0.0;
+  constexpr int kBottomRow = kVolumeMargin, kTopRow = kVolumeMargin + kVolumeNodes - 1;
+  const double L_bottom = std::log(kMinVolume), L_top = std::log(kMaxVolume);
+  // f and dP/dL at L, or at grid row `row` (>= 0) whose L it is.
+  auto excess = [&](double L, int row, double* f, double* slope) {
+    double P = 0.0;
+    if (!(row >= 0 ? g.row_pressure(row, &P, slope) : g.pressure(L, &P, slope))) return false;
+    *f = P - pressure;
+    return true;
+  };
+  auto result = [&](double L, double dPdL) {
+    const double R = g.R(), V = std::exp(L) * R * R * R;
+    if (dvolume_dpressure) *dvolume_dpressure = dPdL != 0.0 ? V / dPdL : 0.0;
+    return V;
+  };
+  const bool rows_cover_top = kTopRow < g.rows();  // (else the top is an extrapolation)
+  double hi = L_top, f_hi = 0.0, d_hi = 0.0;
+  if (!excess(L_top, rows_cover_top ? kTopRow : -1, &f_hi, &d_hi))
+    return 0.0;  // no bridge at this gap in the range
+  if (f_hi == 0.0) return result(L_top, d_hi);
+  // Smallest L with s_max(L) > s in (a, b), s_max(a) <= s < s_max(b): Newton
+  // on the monotone s_max(L), bracketed.
+  auto rupture_volume = [&](double a, double b) {
+    const double s_R = g.s_R();
+    double L = 0.5 * (a + b);
+    for (int it = 0; it < 100 && b - a > 4e-16 * std::fabs(b); ++it) {
+      double slope = 0.0;
+      const double h = g.smax(L, &slope) - s_R;
+      if (h > 0.0) b = L; else a = L;
+      double next = slope > 0.0 ? L - h / slope : 0.5 * (a + b);
+      if (!(next > a && next < b)) next = 0.5 * (a + b);
+      if (next == L) break;
+      L = next;
+    }
+    return b;
+  };
+  double lo = 0.0, f_lo = 0.0, d_lo = 0.0;
+  bool bracketed = false;
+  for (int i = std::min(kTopRow, g.rows()) - 1; i >= kBottomRow - 1 && !bracketed; --i) {
+    // Lower end of this step: row i, or the bottom of the range, or where
+    // the bridge ruptures at gap s.
+    bool last = i < kBottomRow;
+    double L = last ? L_bottom : g.row_L(i);
+    if (!last && L >= hi) continue;
+    if (!excess(L, last ? -1 : i, &f_lo, &d_lo)) {  // ruptured at L: the end lies above
+      L = rupture_volume(L, hi);
+      last = true;
+      if (!excess(L, -1, &f_lo, &d_lo)) return 0.0;  // (s_max(L) > s: cannot happen)
+    }
+    if (f_lo == 0.0) return result(L, d_lo);
+    if ((f_lo < 0.0) != (f_hi < 0.0)) {
+      lo = L;
+      bracketed = true;
+      break;
+    }
+    // Same sign at both ends, but P(L) turns inside the cell (the slopes
+    // differ in sign): two roots may lie inside, near the extremum (e.g. a
+    // target suction just below the largest one at this gap). Find where
+    // dP/dL = 0 (Illinois regula falsi on the slope) and bracket the upper
+    // root between there and the cell's top if P there crosses the target.
+    if ((d_lo < 0.0) != (d_hi < 0.0) && d_lo != 0.0 && d_hi != 0.0) {
+      double a = L, b = hi, da = d_lo, db = d_hi, f_m = f_lo, d_m = 0.0, m = L;
+      int side = 0;
+      for (int it = 0; it < 60 && b - a > 1e-13 * std::fabs(b); ++it) {
+        m = (a * db - b * da) / (db - da);
+        if (!(m > a && m < b)) m = 0.5 * (a + b);
+        if (!excess(m, -1, &f_m, &d_m)) return 0.0;  // (cannot happen above L)
+        if ((f_m < 0.0) != (f_hi < 0.0)) break;  // crossed: bracket found
+        if (d_m == 0.0) break;
+        if ((d_m < 0.0) == (da < 0.0)) {
+          a = m;
+          da = d_m;
+          if (side == -1) db *= 0.5;
+          side = -1;
+        } else {
+          b = m;
+          db = d_m;
+          if (side == 1) da *= 0.5;
+          side = 1;
+        }
+      }
+      if (f_m == 0.0) return result(m, d_m);
+      if ((f_m < 0.0) != (f_hi < 0.0)) {
+        lo = m;
+        f_lo = f_m;
+        d_lo = d_m;
+        bracketed = true;
+        break;
+      }
+    }
+    if (last) break;
+    hi = L;
+    f_hi = f_lo;
+    d_hi = d_lo;
+  }
+  if (!bracketed) return 0.0;
+  // Root in [lo, hi] (f(lo), f(hi) of opposite signs): Newton from the
+  // secant point, safeguarded by bisection; once a step is below 1e-8 in
+  // ln V it is the last (quadratic convergence: the error after it is ~1e-16).
+  const bool lo_negative = f_lo < 0.0;
+  double L = (lo * f_hi - hi * f_lo) / (f_hi - f_lo), f = 0.0, d = 0.0;
+  if (!(L > lo && L < hi)) L = 0.5 * (lo + hi);
+  for (int it = 0; it < 100; ++it) {
+    if (!excess(L, -1, &f, &d)) return 0.0;  // (cannot happen above L_min)
+    if (f == 0.0) break;
+    if ((f < 0.0) == lo_negative) lo = L; else hi = L;
+    const double step = d != 0.0 ? f / d : 0.0;
+    double next = L - step;
+    if (d != 0.0 && std::fabs(step) < 1e-8 && next >= lo && next <= hi) {
+      L = next;
+      break;
+    }
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (next == L || hi - lo <= 4e-16 * std::fabs(hi)) break;
+    L = next;
+  }
+  return result(L, d);
 }
 
 }  // namespace capillary
