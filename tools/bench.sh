@@ -35,7 +35,8 @@ source "$(dirname "$0")/common.sh"
 quick=0 sizes="16,27" reps=3 steps=2000 m1_steps="" models="dry,easo,m2,m2laplace,m1" ranks="1,2"
 exe="" dry_exe="" label="" results="$REPO_ROOT/bench/RESULTS.md" no_results=0 results_set=0
 percontact=0 build=1
-cmdline="tools/bench.sh $*"
+cmdline="tools/bench.sh"
+for a in "$@"; do case "$a" in *[[:space:]]*) cmdline+=" '$a'" ;; *) cmdline+=" $a" ;; esac; done
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) quick=1; sizes=16; reps=1; steps=300; m1_steps=${m1_steps:-50} ;;
