@@ -141,9 +141,13 @@ for rep in $(seq 1 "$reps"); do
         e=$exe; [ "$m" = dry ] && e=$dry_exe
         st=$steps; [ "$m" = m1 ] && st=$m1_steps
         out="$work/logs/n${n}_${m}_np${np}_r${rep}.log"
-        if (cd "$work" && nice -n "$NICE" mpirun -np "$np" /usr/bin/time -f "BENCH_RSS_KB %M" \
+        # each rank's peak RSS: appended by /usr/bin/time to a side file (one
+        # short O_APPEND write per rank; on the shared stderr the two lines mix)
+        rm -f "$out.rss"
+        if (cd "$work" && nice -n "$NICE" mpirun -np "$np" /usr/bin/time -a -o "$out.rss" -f "BENCH_RSS_KB %M" \
               "$e" -in "$deck" -var n "$n" -var stage shear -var cache "$cache" -var model "$m" \
-              -var nsteps "$st" -log none -echo none > "$out" 2>&1); then
+              -var nsteps "$st" -log none -echo none > "$out" 2>&1; rc=$?; cat "$out.rss" >> "$out" 2>/dev/null; \
+              rm -f "$out.rss"; exit $rc); then
           log "[$k/$total] n=$n $m np=$np rep $rep: $(awk '/^Loop time/ {t=$4; s=$9; a=$12} END {if (t > 0) printf "%.3g particle-steps/s (loop %.1f s)", a * s / t, t}' "$out")"
         else
           failed=$((failed + 1))
