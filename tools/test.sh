@@ -19,6 +19,10 @@ if [ "$sanitize" = 1 ]; then
   export BUILD_DIR="${SANITIZE_BUILD_DIR:-$repo/build-sanitize}"
 fi
 source "$repo/tools/common.sh"
+# The tests share one Young-Laplace table cache kept with the build (not the
+# user's ~/.cache): each node is built once, and deleting the build folder
+# starts afresh (doc/capillary_young_laplace.md section 4, the node cache).
+export LIQUID_TABLE_CACHE="${LIQUID_TABLE_CACHE:-$BUILD_DIR/table-cache}"
 
 if [ "$sanitize" != 1 ]; then
   prepare_build
