@@ -40,7 +40,7 @@ import dumpio
 import shear_band
 from postutil import (HelpFormatter, PostError, add_progress_options, progress_iter, rows_of_window, run_main,
                       write_csv)
-from runinfo import liquid_conservation, read_run_settings, timestep_from_log
+from runinfo import find_liquid_source, liquid_conservation, read_run_settings, timestep_from_log
 
 #: bins.csv columns the continuum equation can be fitted to (see --fit-quantity).
 FIT_QUANTITIES = ("bridge_liquid_content", "bridge_volume_mean", "liquid_content")
@@ -121,23 +121,6 @@ def _find_log(run_dir, explicit, settings_name=None):
     return logs[0] if logs else None
 
 
-def _find_liquid_source(run_dir, explicit, rs, log):
-    """The fix's bookkeeping: --liquid-file, run.json's liquid_file, its liquid_log
-    (fix print of the older decks), liquid.log, else the log."""
-    if explicit:
-        return explicit
-    for key in ("liquid_file", "liquid_log"):
-        if rs.get(key):
-            p = os.path.join(run_dir, rs[key])
-            if os.path.exists(p) and os.path.getsize(p) > 0:
-                return p
-    for name in ("liquid.txt", "liquid.log"):
-        p = os.path.join(run_dir, name)
-        if os.path.exists(p) and os.path.getsize(p) > 0:
-            return p
-    return log
-
-
 class RunSettings:
     """The run's settings: options first, then run.json, then the cell defaults."""
 
@@ -197,7 +180,8 @@ def build_parser():
     p.add_argument("--bridge-columns", help="bridge column mapping (see bin_liquid.py)")
     p.add_argument("--log", help="LIGGGHTS log (default: run.json's log, else RUN_DIR/log.liggghts)")
     p.add_argument("--liquid-file", help="fix liquid/bridge bookkeeping: its 'file' output, a liquid.log "
-                                         "(fix print) or a log (default: from run.json, liquid.log, the log)")
+                                         "(fix print of older decks) or a log (default: run.json's "
+                                         "liquid_file, liquid.txt, liquid.log, the log)")
     p.add_argument("--liquid-fix", help="ID of fix liquid/bridge in thermo columns (default: run.json, liquid)")
     p.add_argument("--slit-mm", type=float, help="slit position x or R_s [mm] (default: run.json, 25 / 150)")
     p.add_argument("--shear-per-step", type=float,
@@ -444,7 +428,7 @@ def run_pipeline(args):
 
     # 5. conservation and the bridge count from the fix's output
     summary["conservation"] = None
-    src = _find_liquid_source(run_dir, args.liquid_file, rs, log)
+    src = args.liquid_file or find_liquid_source(run_dir, rs) or log
     if src is None:
         notes.append("no liquid file and no log: liquid conservation not checked")
     else:

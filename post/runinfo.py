@@ -196,6 +196,25 @@ def liquid_series(path, fix_id=None):
     return out, fix_id, form
 
 
+#: Where a run folder keeps the fix's bookkeeping, newest form first: the fix's
+#: ``file`` (the decks: liquid.txt), the ``fix print`` liquid.log of older decks.
+LIQUID_FILE_NAMES = ("liquid.txt", "liquid.log")
+
+
+def find_liquid_source(run_dir, settings=None):
+    """The fix's bookkeeping of a run folder: the file run.json names (``liquid_file``;
+    ``liquid_log`` of older run folders), else liquid.txt or liquid.log; None if none
+    exists with content (the caller may fall back to the log)."""
+    settings = settings or {}
+    names = [settings.get(k) for k in ("liquid_file", "liquid_log")] + list(LIQUID_FILE_NAMES)
+    for name in names:
+        if name:
+            p = os.path.join(run_dir, name)
+            if os.path.exists(p) and os.path.getsize(p) > 0:
+                return p
+    return None
+
+
 def liquid_conservation(path, fix_id=None, from_step=None):
     """Conservation numbers of fix liquid/bridge from its file, liquid.log or a log.
 

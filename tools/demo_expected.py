@@ -4,15 +4,21 @@ displacement (0.1 m) next to the ones this run obtained.
 
 Usage: tools/demo_expected.py OUT_DIR DISPLACEMENT_M
 
-Reads OUT_DIR/post/summary.json (post/pipeline.py) and OUT_DIR/liquid.log
-(the deck's liquid figures); the expected values and where they come from:
-REFERENCE below.
+Reads OUT_DIR/post/summary.json (post/pipeline.py), OUT_DIR/run.json (the
+deck's settings: the first shear step) and the liquid figures of fix
+liquid/bridge's file (run.json's liquid_file, liquid.txt; the liquid.log of
+older run folders); the expected values and where they come from: REFERENCE
+below. Ruptures are counted from the first shear step (the fix counts from its
+definition, before the wet pre-shear).
 """
 
 import json
 import math
 import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "post"))
+import runinfo  # noqa: E402  (the reader of the fix's file)
 
 # Expected for the demo's settings (linear cell, 4 087 grains, M2,
 # P = 100 Pa, V = 15 mm/s) after 0.1 m of shear, from the measurements of
@@ -48,32 +54,18 @@ slit, ruptures and re-formations by the thousand, and liquid conserved to
 round-off."""
 
 
-def last_liquid_row(path):
-    """(step, displacement, f_liquid[1..8]) of the last data row of liquid.log."""
-    row = None
-    with open(path) as fh:
-        for line in fh:
-            words = line.split()
-            if not words or words[0].startswith("#") or words[0] == "Step":
-                continue
-            try:
-                row = [float(w) for w in words]
-            except ValueError:
-                continue
-    return row
-
-
-def max_conservation(path):
-    worst = 0.0
-    with open(path) as fh:
-        for line in fh:
-            words = line.split()
-            if len(words) >= 9 and words[0][0].isdigit():
-                try:
-                    worst = max(worst, abs(float(words[8])))
-                except ValueError:
-                    pass
-    return worst
+def liquid_during_shear(out):
+    """The fix's figures from run.json's first shear step on: dict name -> array
+    (step, bridges, ruptures, balance, ...), or None without a liquid file."""
+    rs = runinfo.read_run_settings(out)
+    path = runinfo.find_liquid_source(out, rs)
+    if path is None:
+        return None
+    d, _, _ = runinfo.liquid_series(path, rs.get("fix_id"))
+    s0 = rs.get("first_shear_step")
+    if s0 is not None and (d["step"] >= s0).any():
+        d = {k: v[d["step"] >= s0] for k, v in d.items()}
+    return d if len(d["step"]) else None
 
 
 def obtained(out):
@@ -87,13 +79,11 @@ def obtained(out):
         values["w_min"] = band.get("width_min")
         values["w_max"] = band.get("width_max")
         values["depletion"] = (s.get("depletion") or {}).get("value")
-    liquid_log = os.path.join(out, "liquid.log")
-    if os.path.exists(liquid_log):
-        row = last_liquid_row(liquid_log)
-        if row and len(row) >= 9:
-            values["bridges"] = row[5]
-            values["ruptures"] = row[6]
-        values["conservation"] = max_conservation(liquid_log)
+    d = liquid_during_shear(out)
+    if d is not None:
+        values["bridges"] = float(d["bridges"][-1])
+        values["ruptures"] = float(d["ruptures"][-1] - d["ruptures"][0])
+        values["conservation"] = float(max(abs(d["balance"])))
     return values
 
 

@@ -51,15 +51,16 @@ with_limit() {
   else "$@"; fi
 }
 
-# Older run folders have no run.json: give the pipeline what it would find there.
+# Older run folders have no run.json: give the pipeline what it would find there
+# (it finds their liquid.log itself).
 legacy_opts() {  # run_dir geometry
   [ -f "$1/run.json" ] && return 0
   local dt; dt=$(awk '/^timestep/ {dt=$2} END {print dt}' "$1/log.liggghts")
   if [ "$2" = linear ]; then
-    echo --geometry linear --shear-per-step "$(awk -v dt="$dt" 'BEGIN {print dt*0.09}')" --liquid-file "$1/liquid.log"
+    echo --geometry linear --shear-per-step "$(awk -v dt="$dt" 'BEGIN {print dt*0.09}')"
   else
     echo --geometry circular --slit-mm 20 --sector-angle 6.283185307 --a-range-mm 10:32 \
-      --shear-per-step "$(awk -v dt="$dt" 'BEGIN {print dt/10}')" --liquid-file "$1/liquid.log"
+      --shear-per-step "$(awk -v dt="$dt" 'BEGIN {print dt/10}')"
   fi
 }
 

@@ -55,7 +55,9 @@ def main(argv=None):
         check(c is not None and math.isfinite(c["C_mm2"]) and c["C_mm2"] > 0, "no fitted C: %r" % (c,))
         cons = s["conservation"]
         check(cons is not None and cons["max_abs_relative_change"] < 1e-12,
-              "liquid conservation from liquid.log: %r" % (cons,))
+              "liquid conservation from the fix's file: %r" % (cons,))
+        check(cons is not None and cons.get("form") == "file", "conservation not read from the fix's file "
+              "(run.json liquid_file): %r" % (cons,))
         check(s["geometry"] == args.geometry, "geometry %r from run.json" % s["geometry"])
         rs = json.load(open(os.path.join(args.run, "run.json")))
         check(abs(s["slit"] - rs["slit"]) < 1e-12 and abs(s["dt"] - rs["dt"]) < 1e-15,

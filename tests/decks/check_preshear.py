@@ -15,6 +15,7 @@ Usage: check_preshear.py --exe liggghts-liquid --packing packed.restart --outdir
 """
 
 import argparse
+import json
 import os
 import sys
 
@@ -23,12 +24,13 @@ sys.path.insert(0, HERE)
 import run_deck  # noqa: E402
 
 
-def bridge_counts(liquid_log):
-    """f_liquid[4] of the rows of the (last) block of a liquid.log written by fix print."""
-    blocks = [(h, r) for h, r in run_deck.thermo_blocks(liquid_log) if "f_liquid[4]" in h]
-    header, rows = blocks[-1]
-    k = header.index("f_liquid[4]")
-    return [r[k] for r in rows]
+def bridge_counts(run_dir):
+    """The bridge counts of the measured shear: the rows of the fix's file (run.json's
+    liquid_file) from run.json's first_shear_step on (the wet pre-shear's rows come before)."""
+    with open(os.path.join(run_dir, "run.json")) as fh:
+        rs = json.load(fh)
+    series = run_deck.runinfo.read_fix_file(os.path.join(run_dir, rs["liquid_file"]))
+    return list(series["bridges"][series["step"] >= rs["first_shear_step"]])
 
 
 def main(argv=None):
@@ -55,7 +57,7 @@ def main(argv=None):
         if run_deck.main(deck_args) != 0:
             print("check_preshear.py: error: the %s run failed its checks" % mode)
             return 1
-        n = bridge_counts(os.path.join(out, "liquid.log"))
+        n = bridge_counts(out)
         growth[mode] = n[-1] / n[0] - 1.0
         print("%s: bridges %d -> %d over the measured shear (%+.1f %%)" % (mode, n[0], n[-1], 100 * growth[mode]))
     ok = growth["none"] > 0.1 and growth["wet"] < growth["none"] / 3.0

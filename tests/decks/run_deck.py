@@ -13,8 +13,13 @@ Checks, on the deck's log and outputs:
 
 * the run ended without error, with thermo lines of the shear run (the
   block whose header has f_liquid[1] .. f_liquid[8]);
-* total liquid conserved: |f_liquid[7]| < 1e-12 on every line, and
-  f_liquid[1] constant to the printed precision;
+* the fix's own file (run.json's liquid_file, fix liquid/bridge ``file``) has
+  the documented header and rows from run.json's first_shear_step on, no
+  liquid.log is written; the file's bridge count is the thermo's at the same
+  steps, and (step - first_shear_step) x shear_per_step is the deck's
+  v_shear_disp (v_turns_done);
+* total liquid conserved: |balance| (f_liquid[7]) < 1e-12 on every row of
+  the file and line of the thermo, and total_liquid constant to 1e-11;
 * bridges exist (f_liquid[4] > 0) and the bridge dumps have rows;
 * the atom dumps and bridge dumps parse (post/dumpio.py), the atoms dump
   has the column c_liquid, and the liquid of the first atoms dump adds up
@@ -30,6 +35,7 @@ Exit status 0 on success, 1 with a message on failure.
 
 import argparse
 import glob
+import json
 import math
 import os
 import shutil
@@ -41,6 +47,11 @@ REPO = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(REPO, "post"))
 
 import dumpio  # noqa: E402  (the repository's dump reader)
+import runinfo  # noqa: E402  (the reader of the fix's file)
+
+#: The columns of fix liquid/bridge's file after step and time (doc/fix_liquid_bridge.md, Output).
+FIX_FILE_COLUMNS = ("total_liquid", "bridge_liquid", "film_liquid", "bridges", "ruptures", "formations",
+                    "balance", "suction_pressure", "added", "removed", "lost_bridges")
 
 
 class CheckError(Exception):
@@ -153,18 +164,38 @@ def main(argv=None):
         header, screen_rows = blocks[-1]
         check(len(screen_rows) >= args.min_thermo,
               f"only {len(screen_rows)} thermo lines in the shear run (want >= {args.min_thermo})")
-        # the same figures with full names and more digits: liquid.log (fix print)
-        liquid_log = os.path.join(outdir, "liquid.log")
-        check(os.path.exists(liquid_log), "no liquid.log")
-        lblocks = [(h, r) for h, r in thermo_blocks(liquid_log) if "f_liquid[7]" in h]
-        check(lblocks and len(lblocks[-1][1]) >= args.min_thermo - 1,
-              "liquid.log has no rows of f_liquid[1..8]")
-        header, rows = lblocks[-1]
-        col = {name: k for k, name in enumerate(header)}
-        f1 = [r[col["f_liquid[1]"]] for r in rows]
-        f4 = [r[col["f_liquid[4]"]] for r in rows]
+        # run.json: the deck's settings (checked in full below); its first shear step and
+        # shear per step give the displacement of a row of the fix's file
+        rj = os.path.join(outdir, "run.json")
+        check(os.path.exists(rj), "no run.json")
+        try:
+            rs = json.load(open(rj))
+        except ValueError as e:
+            raise CheckError("run.json is not valid JSON: %s" % e)
+        for key in ("geometry", "slit", "dt", "shear_per_step", "fix_id", "atoms_dump", "bridges_dump",
+                    "first_shear_step", "first_snapshot_at_rest", "preshear", "liquid_file"):
+            check(key in rs, "run.json lacks " + key)
+        check("liquid_log" not in rs, "run.json still names a liquid_log")
+
+        # the same figures with full names and 15 digits: the fix's own file (fix liquid/bridge
+        # file ... N), its rows from the first shear step on
+        liquid_file = os.path.join(outdir, rs["liquid_file"])
+        check(os.path.exists(liquid_file), "no %s (run.json liquid_file)" % rs["liquid_file"])
+        check(not os.path.exists(os.path.join(outdir, "liquid.log")), "the deck still writes liquid.log")
+        with open(liquid_file) as fh:
+            names = fh.readline().split()
+        check(names == ["#", "step", "time"] + list(FIX_FILE_COLUMNS),
+              "%s header %r" % (rs["liquid_file"], " ".join(names)))
+        series = runinfo.read_fix_file(liquid_file)
+        s0 = rs["first_shear_step"]
+        shear = series["step"] >= s0
+        check(int(shear.sum()) >= args.min_thermo - 1,
+              "%s has %d rows from the first shear step %d on" % (rs["liquid_file"], shear.sum(), s0))
+        f1 = list(series["total_liquid"][shear])
+        f4 = list(series["bridges"][shear])
+        # conservation on every row of the file (the pre-shear's too) and of the screen thermo
         scol = {name: k for k, name in enumerate(blocks[-1][0])}
-        f7 = [r[col["f_liquid[7]"]] for r in rows]
+        f7 = list(series["balance"])
         f7 += [r[scol[thermo_name("f_liquid[7]")]] for h, rr in blocks for r in rr]
         worst7 = max(abs(v) for v in f7)
         check(worst7 < 1e-12, f"liquid not conserved: max |f_liquid[7]| = {worst7:.3e}")
@@ -172,6 +203,26 @@ def main(argv=None):
         check(f1[0] > 0 and drift1 < 1e-11,
               f"total liquid f_liquid[1] changed by {drift1:.3e} (relative)")
         check(min(f4) > 0, f"no bridges: f_liquid[4] = {min(f4)}")
+        # the file and the thermo agree row by row: same bridge count; the displacement
+        # (step - first_shear_step) x shear_per_step is the deck's v_shear_disp / v_turns_done
+        by_step = {int(st): k for k, st in enumerate(series["step"])}
+        disp_col = next((scol[thermo_name(v)] for v in ("v_shear_disp", "v_turns_done")
+                         if thermo_name(v) in scol), None)
+        check(disp_col is not None, "no shear displacement (v_shear_disp, v_turns_done) in the thermo")
+        matched = 0
+        for r in screen_rows:
+            k = by_step.get(int(r[0]))
+            if k is None:
+                continue
+            matched += 1
+            check(series["bridges"][k] == r[scol[thermo_name("f_liquid[4]")]],
+                  "step %d: %s bridges %g, thermo %g" % (r[0], rs["liquid_file"], series["bridges"][k],
+                                                         r[scol[thermo_name("f_liquid[4]")]]))
+            derived = (r[0] - s0) * rs["shear_per_step"]
+            check(abs(derived - r[disp_col]) <= 1e-9 * abs(r[disp_col]) + 1e-15,
+                  "step %d: displacement from run.json %.12g, thermo %.12g" % (r[0], derived, r[disp_col]))
+        check(matched >= args.min_thermo - 1,
+              "only %d thermo steps of the shear in %s" % (matched, rs["liquid_file"]))
         steps = (int(screen_rows[0][0]), int(screen_rows[-1][0]))
         # the thermo line at the start of the shear: bridges there
         f4_start = int(screen_rows[0][scol[thermo_name("f_liquid[4]")]])
@@ -210,17 +261,7 @@ def main(argv=None):
         check(abs(dumped - f2_start) <= 5e-6 * f2_start,
               f"sum of dumped bridge volumes {dumped:.9e} != f_liquid[2] {f2_start:.9e} at step {steps[0]}")
 
-        # run.json: the deck's settings for the post-processing
-        import json
-        rj = os.path.join(outdir, "run.json")
-        check(os.path.exists(rj), "no run.json")
-        try:
-            rs = json.load(open(rj))
-        except ValueError as e:
-            raise CheckError("run.json is not valid JSON: %s" % e)
-        for key in ("geometry", "slit", "dt", "shear_per_step", "fix_id", "atoms_dump", "bridges_dump",
-                    "first_shear_step", "first_snapshot_at_rest", "preshear"):
-            check(key in rs, "run.json lacks " + key)
+        # run.json: the rest of the deck's settings for the post-processing
         if variables.get("from") != "continue":  # a continued run starts at its restart's step
             check(rs["first_shear_step"] == steps[0],
                   f"run.json first_shear_step {rs['first_shear_step']} != first thermo step {steps[0]}")
@@ -249,12 +290,12 @@ def main(argv=None):
         print(f"run_deck.py: error: {e}")
         return 1
     except dumpio.PostError as e:
-        print(f"run_deck.py: error: dump does not parse: {e}")
+        print(f"run_deck.py: error: an output does not parse: {e}")
         return 1
 
     print(f"ok: {natoms} grains, shear steps {steps[0]}..{steps[1]} ({len(screen_rows)} thermo lines), "
-          f"bridges {f4_start} -> {int(f4[-1])}, ruptures {int(rows[-1][col['f_liquid[5]']])}, "
-          f"formations {int(rows[-1][col['f_liquid[6]']])}, max |f_liquid[7]| {worst7:.2e}, "
+          f"bridges {f4_start} -> {int(f4[-1])}, ruptures {int(series['ruptures'][-1])}, "
+          f"formations {int(series['formations'][-1])}, max |f_liquid[7]| {worst7:.2e}, "
           f"{len(atoms)} atoms / {len(bridges)} bridges / {len(vtk)} vtk dumps, run.json ok")
     return 0
 

@@ -174,29 +174,83 @@ def test_example_deck_output_folder_variable(tmp_path):
     assert (tmp_path / "mine" / "vtk" / "atoms_100.vtk").is_file()
 
 
-def test_demo_prints_expected_next_to_obtained(tmp_path):
-    """tools/demo_expected.py reads the pipeline's summary and the liquid log."""
+FIX_FILE_HEADER = ("# step time total_liquid bridge_liquid film_liquid bridges ruptures formations balance "
+                   "suction_pressure added removed lost_bridges\n")
+
+
+def demo_folder(path, liquid):
+    """A finished demo's folder: the pipeline's summary, run.json (first shear step 100,
+    the fix's file liquid.txt) and the liquid rows given as (step, bridges, ruptures, balance)."""
     import json
-    (tmp_path / "post").mkdir()
-    (tmp_path / "post" / "summary.json").write_text(json.dumps({
+    (path / "post").mkdir()
+    (path / "post" / "summary.json").write_text(json.dumps({
         "band": {"surface_centre": 0.0251, "width_min": 0.0041, "width_max": 0.0093},
         "depletion": {"value": 0.021}}))
-    (tmp_path / "liquid.log").write_text(
-        "timestep 2.9e-05\nStep v_shear_disp f_liquid[1] f_liquid[2] f_liquid[3] f_liquid[4] "
-        "f_liquid[5] f_liquid[6] f_liquid[7] f_liquid[8]\n"
-        "100 0.05 1e-7 1e-7 0 12000 15000 16000 -2e-15 0\n"
-        "200 0.1 1e-7 1e-7 0 12850 45000 46000 4e-15 0\n")
+    (path / "run.json").write_text(json.dumps({
+        "geometry": "linear", "dt": 2.9e-5, "shear_per_step": 4.35e-7, "first_shear_step": 100,
+        "fix_id": "liquid", "liquid_file": "liquid.txt"}))
+    (path / "liquid.txt").write_text(FIX_FILE_HEADER + "".join(
+        "%d %g 1e-7 1e-7 0 %d %d %d %g 0 0 0 0\n" % (st, st * 2.9e-5, b, r, r + 1000, bal)
+        for st, b, r, bal in liquid))
+
+
+def demo_rows(tmp_path, disp="0.1"):
     proc = subprocess.run([sys.executable, str(REPO / "tools" / "demo_expected.py"), str(tmp_path),
-                           "0.1"], stdout=subprocess.PIPE, text=True, check=True)
+                           disp], stdout=subprocess.PIPE, text=True, check=True)
     rows = {l.split("  ")[1].strip(): l for l in proc.stdout.splitlines() if l.startswith("  ") and
             len(l.split("  ")) > 2}
+    return proc.stdout, rows
+
+
+def test_demo_prints_expected_next_to_obtained(tmp_path):
+    """tools/demo_expected.py reads the pipeline's summary, run.json and the fix's file:
+    ruptures and conservation from the first shear step on (the wet pre-shear's rows
+    before it are left out)."""
+    # pre-shear rows (steps 0, 50: 5e-13 is out of range, before the shear), then the shear
+    demo_folder(tmp_path, [(0, 9000, 0, 0.0), (50, 11000, 9000, 5e-13), (100, 12000, 15000, -2e-15),
+                           (200, 12850, 60000, 4e-15)])
+    out, rows = demo_rows(tmp_path)
     assert rows["shear band centre at the surface (slit at 25 mm)"].rstrip().endswith("25.1 mm")
     assert rows["band width W at the surface"].rstrip().endswith("9.3 mm")
     assert rows["depletion of Q_b in the band centre vs its edges"].rstrip().endswith("2.1 %")
     assert rows["bridges at the end"].rstrip().endswith("12850")
     assert rows["total liquid, max relative change"].rstrip().endswith("4.0e-15")
-    assert "45000  <- outside the expected range" in proc.stdout  # 45 000 ruptures: too many
-    assert "Why 0.1 m shows little depletion" in proc.stdout
+    assert "45000  <- outside the expected range" in out  # 45 000 ruptures during the shear: too many
+    assert "Why 0.1 m shows little depletion" in out
     other = subprocess.run([sys.executable, str(REPO / "tools" / "demo_expected.py"), str(tmp_path),
                             "0.3"], stdout=subprocess.PIPE, text=True, check=True).stdout
     assert "for the default 0.1 m only" in other and "outside" not in other
+
+
+def test_demo_expected_reads_an_old_liquid_log(tmp_path):
+    """An older demo folder: no run.json, the deck's fix print liquid.log."""
+    demo_folder(tmp_path, [])
+    (tmp_path / "run.json").unlink()
+    (tmp_path / "liquid.txt").unlink()
+    (tmp_path / "liquid.log").write_text(
+        "timestep 2.9e-05\nStep v_shear_disp f_liquid[1] f_liquid[2] f_liquid[3] f_liquid[4] "
+        "f_liquid[5] f_liquid[6] f_liquid[7] f_liquid[8]\n"
+        "100 0 1e-7 1e-7 0 12000 15000 16000 -2e-15 0\n"
+        "200 0.1 1e-7 1e-7 0 12850 47000 46000 4e-15 0\n")
+    out, rows = demo_rows(tmp_path)
+    assert rows["bridges at the end"].rstrip().endswith("12850")
+    assert rows["bridge ruptures during the shear (325 per mm)"].rstrip().endswith("32000")
+    assert rows["total liquid, max relative change"].rstrip().endswith("4.0e-15")
+
+
+def test_demo_progress_line_from_run_json_and_the_fix_file(tmp_path):
+    """tools/demo.sh --progress: the shear done from the step, run.json's first shear step
+    and shear per step (the fix's file has no displacement column); ruptures since then."""
+    demo = str(REPO / "tools" / "demo.sh")
+
+    def progress():
+        return subprocess.run(["bash", demo, "--progress", str(tmp_path), "0.1"], stdout=subprocess.PIPE,
+                              text=True, check=True).stdout.strip()
+    assert progress().startswith("before the shear")
+    demo_folder(tmp_path, [(0, 9000, 0, 0.0), (50, 11000, 9000, 0.0), (100, 12000, 15000, 0.0),
+                           (40100, 12850, 30000, 0.0)])
+    (tmp_path / "run.json").rename(tmp_path / "run.later")
+    assert progress() == "wet pre-shear: step 40100"  # run.json comes at the start of the shear
+    (tmp_path / "run.later").rename(tmp_path / "run.json")
+    # (40100 - 100) x 4.35e-7 m = 0.0174 m
+    assert progress() == "shear 0.0174 of 0.1 m (17 %), bridges 12850, ruptures 15000"
