@@ -212,6 +212,24 @@ def test_old_liquid_log_of_fix_print_is_still_read(tmp_path):
     assert c["max_abs_relative_change"] == 1e-16 and c["bridges_last"] == 9900
 
 
+def test_liquid_source_of_a_run_folder(tmp_path):
+    """runinfo.find_liquid_source: run.json's liquid_file (the decks' liquid.txt), else the
+    liquid_log key of older run folders, else liquid.txt, then liquid.log; empty files skipped."""
+    find = runinfo.find_liquid_source
+    assert find(str(tmp_path), {}) is None
+    (tmp_path / "liquid.log").write_text("Step v_shear_disp f_liquid[1]\n")
+    assert find(str(tmp_path), {}) == str(tmp_path / "liquid.log")
+    (tmp_path / "liquid.txt").write_text("")
+    assert find(str(tmp_path), {}) == str(tmp_path / "liquid.log")  # empty: not yet written
+    (tmp_path / "liquid.txt").write_text(FIX_FILE_HEADER)
+    assert find(str(tmp_path), {}) == str(tmp_path / "liquid.txt")
+    (tmp_path / "old.log").write_text("Step v_shear_disp f_liquid[1]\n")
+    assert find(str(tmp_path), {"liquid_log": "old.log"}) == str(tmp_path / "old.log")
+    (tmp_path / "mine.txt").write_text(FIX_FILE_HEADER)
+    assert find(str(tmp_path), {"liquid_file": "mine.txt", "liquid_log": "old.log"}) == str(tmp_path / "mine.txt")
+    assert find(str(tmp_path), {"liquid_file": "missing.txt"}) == str(tmp_path / "liquid.txt")
+
+
 def test_pipeline_takes_the_liquid_file_named_in_run_json(tmp_path, solver_binary):
     """run.json's liquid_file wins over the log (the synthetic log's thermo says 100 bridges)."""
     info = synthetic.make_linear_run(str(tmp_path / "run"), synthetic.LinearSpec(seed=2, n_snapshots=5))

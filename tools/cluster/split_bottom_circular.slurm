@@ -29,7 +29,7 @@
 # rank LIGGGHTS stops scaling well). Use a multiple of your nodes' cores.
 #
 # Output cadence over the 8 turns (deck variables, set below): thermo and
-# liquid.log every 0.02 turn (nthermo 400), atoms + bridges dumps every
+# liquid.txt every 0.02 turn (nthermo 400), atoms + bridges dumps every
 # 0.2 turn (ndumps 40: about 30 MB + 60 MB each, 3.6 GB in all; sizes per
 # grain and bridge as measured in the linear cell), VTK every turn (nvtk 8),
 # restart files every 0.05 turn (nrestart 160: ~13 min of a 64-rank job,

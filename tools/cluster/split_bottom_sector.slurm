@@ -25,7 +25,7 @@
 # best along the radius and the angle, not in z).
 #
 # Output cadence: as the ring (tools/cluster/split_bottom_circular.slurm):
-# liquid.log every 0.02 turn, dumps every 0.2 turn (about 0.4 MB + 0.8 MB
+# liquid.txt every 0.02 turn, dumps every 0.2 turn (about 0.4 MB + 0.8 MB
 # each), VTK every turn, restart files every 0.05 turn (about 3 MB each).
 #
 #SBATCH --job-name=sector_m2
