@@ -314,6 +314,20 @@ def test_paper_sector_deck_smoke(tmp_path):
         assert abs(row["f_liquid[1]"] - total0) <= 1e-12 * total0
     assert wet[-1]["f_liquid[6]"] > 100, "bridges form"
     assert (tmp_path / "out" / "split_bottom_sector.restart").exists()
+    # run.json for the post tools (the sector's own arc and radii) and the fix's file
+    import json
+    rs = json.loads((tmp_path / "out" / "run.json").read_text())
+    assert rs["geometry"] == "circular" and rs["sector_angle"] == pytest.approx(0.0873, rel=1e-12)
+    assert (rs["r_inner"], rs["slit"], rs["r_outer"]) == pytest.approx((0.1, 0.15, 0.18), rel=1e-12)
+    assert rs["shear_per_step"] == pytest.approx(rs["dt"] / rs["period"], rel=1e-12)
+    assert rs["first_snapshot_at_rest"] is True and rs["preshear"] == 0
+    lines = (tmp_path / "out" / rs["liquid_file"]).read_text().splitlines()
+    assert lines[0].split()[:4] == ["#", "step", "time", "total_liquid"]
+    rows = np.array([[float(w) for w in l.split()] for l in lines[1:]])
+    assert np.all(np.abs(rows[:, 8]) < 1e-12)  # balance
+    turns = (rows[:, 0] - rs["first_shear_step"]) * rs["shear_per_step"]
+    assert np.sum(turns >= 0) >= 3 and turns.max() <= 0.0003 * (1 + 1e-9)
+    assert not (tmp_path / "out" / "liquid.log").exists()
 
 
 def write_cluster(path, centre_phi, radius=0.03, z=0.001):
