@@ -20,7 +20,9 @@
 // partner's ID) follow a pair across the face. With newton off each side of
 // a pair across a face is computed where its owned grain lives.
 #ifdef FIX_CLASS
-// Registered at start-up by package_styles.cpp (not through style_fix.h).
+// For LIGGGHTS' own style generation (source-tree build, Make.sh); the
+// CMake build registers the style at start-up (package_styles.cpp).
+FixStyle(wedge/periodic,FixWedgePeriodic)
 #else
 
 #ifndef LMP_FIX_WEDGE_PERIODIC_H
