@@ -24,7 +24,7 @@
 # src/ (listed in src/.liggghts-liquid-files, refused if a LIGGGHTS file of
 # the same name exists), lines are added to src/style_contact_model_user.whitelist,
 # and a marked block is added to src/MAKE/Makefile.user. --uninstall undoes
-# all three. See README.md, "Building into a LIGGGHTS source tree".
+# all three. See doc/source_tree_build.md.
 set -euo pipefail
 
 REPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -193,6 +193,7 @@ fi
 cat <<EOF
 install_into_liggghts.sh: done. Next:
     cd $LSRC && make auto          # LIGGGHTS' build; needs a C++17 compiler (Makefile.auto picks -std=c++17)
+                                   # without VTK headers: USE_VTK = "OFF" in MAKE/Makefile.user first
     ./lmp_auto -h | grep -A3 'Cohesion models\\|Fix styles\\|Compute styles'   # lists liquid/bridge ...
 The executable is LIGGGHTS itself (lmp_auto) with the package's styles; use it
 as liggghts-liquid. Undo with: $0 --uninstall $TARGET
