@@ -300,6 +300,7 @@ def test_paper_sector_deck_smoke(tmp_path):
     run = run_deck(repo / "input_scripts" / "split_bottom_sector.in", 2,
                    {"outdir": tmp_path / "out", "tools": repo / "tools", "python": sys.executable,
                     "height_mm": 5, "pour_time": 0.05, "relax_time": 0.01, "turns": 0.0003,
+                    "preshear_disp": 2e-5,  # a short wet pre-shear (about 70 steps)
                     "ndumps": 2, "nvtk": 1, "nthermo": 6, "nrestart": 2}, workdir=tmp_path)
     assert run.returncode == 0, run.output[-3000:]
     assert "Less insertions than requested" not in run.output
@@ -320,7 +321,9 @@ def test_paper_sector_deck_smoke(tmp_path):
     assert rs["geometry"] == "circular" and rs["sector_angle"] == pytest.approx(0.0873, rel=1e-12)
     assert (rs["r_inner"], rs["slit"], rs["r_outer"]) == pytest.approx((0.1, 0.15, 0.18), rel=1e-12)
     assert rs["shear_per_step"] == pytest.approx(rs["dt"] / rs["period"], rel=1e-12)
-    assert rs["first_snapshot_at_rest"] is True and rs["preshear"] == 0
+    assert rs["first_snapshot_at_rest"] is False and rs["preshear"] == pytest.approx(2e-5)
+    assert rs["preshear_mode"] == "wet"
+    assert "split_bottom_sector: pre-sheared wet for 2e-05 m at the slit" in run.output
     lines = (tmp_path / "out" / rs["liquid_file"]).read_text().splitlines()
     assert lines[0].split()[:4] == ["#", "step", "time", "total_liquid"]
     rows = np.array([[float(w) for w in l.split()] for l in lines[1:]])
