@@ -25,6 +25,7 @@ COHESION_MODEL(COHESION_LIQUID_BRIDGE,liquid/bridge,42)
 #include "capillary/capillary_force.h"
 #include "capillary/rupture.h"
 #include "choice_setting.h"
+#include "fix_liquid_bridge.h"
 #include "liquid_bridge_contact.h"
 
 namespace liquid {

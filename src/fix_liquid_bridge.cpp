@@ -34,20 +34,13 @@
 #include "update.h"
 
 #include "capillary/liquid_balance.h"
+#include "capillary/migration.h"
 #include "private_access.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
-
-// Largest fraction of its volume one grain end may draw from an existing
-// bridge to feed new bridges in one step (both ends together: half).
-constexpr double kMaxDrawFraction = 0.25;
-
-// Shortest distance used for L_i in the rupture weights, relative to the
-// grain radius (two contact points never coincide; this only guards 1/L).
-constexpr double kMinWeightDistance = 1e-6;
 
 enum VectorEntry {
   TOTAL_LIQUID = 0, BRIDGE_LIQUID, FILM_LIQUID, BRIDGE_COUNT, RUPTURES, FORMATIONS,
@@ -87,76 +80,11 @@ std::vector<ReplacedState>& replaced_states() {
   return states;
 }
 
-// One entry of the pair's neighbour list, with its geometry.
-struct Contact {
-  int i, j;           // local indices; i is owned, j owned or ghost
-  bool j_owned;
-  double* volume;     // the bridge volume in the contact history
-  double n[3];        // unit vector from j to i
-  double r, gap;      // centre distance, surface gap (< 0: overlap)
-  double ends() const { return j_owned ? 1.0 : 0.5; }  // share counted here
-};
-
-// M1 root finding in x = ln(suction), for f(x) = liquid held at x - total,
-// which falls as x grows (and drops to -total where the table has no bridge).
-struct Bracket {
-  double lo, f_lo, hi, f_hi;  // f(lo) > 0 >= f(hi)
-};
-enum class BracketResult { Found, HoldsLess, NoBridge };
-
-// Walks from x0 in growing steps until f changes sign.
-template <typename F>
-BracketResult bracket_suction(F&& f, double x0, double x_min, double x_max, double total,
-                              Bracket& b) {
-  b.lo = b.hi = x0;
-  b.f_lo = b.f_hi = f(x0);
-  double step = 0.05;
-  if (b.f_hi > 0.0) {  // too much liquid held: more suction
-    while (b.f_hi > 0.0) {
-      if (b.hi >= x_max) return BracketResult::NoBridge;
-      b.lo = b.hi;
-      b.f_lo = b.f_hi;
-      b.hi = std::min(b.hi + step, x_max);
-      b.f_hi = f(b.hi);
-      step *= 2.0;
-    }
-    return BracketResult::Found;
-  }
-  while (b.f_lo <= 0.0) {  // too little: less suction
-    if (b.lo <= x_min) return BracketResult::HoldsLess;
-    b.hi = b.lo;
-    b.f_hi = b.f_lo;
-    b.lo = std::max(b.lo - step, x_min);
-    b.f_lo = f(b.lo);
-    step *= 2.0;
-    if (b.f_lo <= -total)  // past the table's volume range: no bridge at all there
-      return b.f_hi > -total ? BracketResult::HoldsLess : BracketResult::NoBridge;
-  }
-  return BracketResult::Found;
-}
-
-// Illinois false position; returns the end where f <= 0.
-template <typename F>
-double illinois_root(F&& f, Bracket b, double tolerance) {
-  int side = 0;
-  for (int it = 0; it < 100 && b.hi - b.lo > tolerance; ++it) {
-    double mid = (b.lo * b.f_hi - b.hi * b.f_lo) / (b.f_hi - b.f_lo);
-    if (!(mid > b.lo && mid < b.hi)) mid = 0.5 * (b.lo + b.hi);
-    const double f_mid = f(mid);
-    if (f_mid > 0.0) {
-      b.lo = mid;
-      b.f_lo = f_mid;
-      if (side == -1) b.f_hi *= 0.5;
-      side = -1;
-    } else {
-      b.hi = mid;
-      b.f_hi = f_mid;
-      if (side == 1) b.f_lo *= 0.5;
-      side = 1;
-    }
-  }
-  return b.hi;
-}
+// M1: the root find stops when the bracket in ln(suction) is narrower than
+// this. Newton ends on a point within it of the root, so it is tighter than
+// the 1e-10 of the false-position method it replaced (whose last point was
+// nearly the root): the same pressures to about 1e-13.
+constexpr double kSuctionTolerance = 1e-13;
 
 // A keyword's number: all of `value` must be a finite number (no "1e-10x",
 // "nan" or "inf"); false otherwise.
@@ -680,7 +608,7 @@ void FixLiquidBridge::resize_scratch() {
     formation_.resize(n * 2);
     pressure_sums_.resize(n * 2);
   }
-  for (size_t g = 0; g < n; ++g) events_[g * kEventStride] = 0.0;  // no event yet
+  for (size_t g = 0; g < n; ++g) events(static_cast<int>(g)).clear();  // no event yet
   new_count_.assign(atom->nlocal, 0.0);
   bridge_sum_.assign(atom->nlocal, 0.0);
 }
@@ -692,7 +620,7 @@ void FixLiquidBridge::forward(CommStage stage, int per_atom) {
   if (images_) {  // extra ghosts (fix wedge/periodic): the event directions are vectors
     std::vector<int> vectors;
     if (stage == CommStage::Events)
-      for (int k = 0; k < kMaxEvents; ++k) vectors.push_back(1 + 4 * k);
+      for (int k = 0; k < kMaxEvents; ++k) vectors.push_back(GrainEvents::direction_offset(k));
     images_->forward_images(this, vectors);
   }
   comm_forward = kEventStride;
@@ -766,6 +694,9 @@ void FixLiquidBridge::setup(int) {
 }
 
 void FixLiquidBridge::post_run() {
+  if (getenv("LIQUID_FIX_STATS") && comm->me == 0 && screen)
+    fprintf(screen, "fix liquid/bridge: %ld root-find passes of model suction\n",
+            suction_evaluations_);
   if (!initialized_ || !pair_) return;
   measure_before_rebuild();  // grains may be deleted before the next run
   for (int i = 0; i < atom->nlocal; ++i) history_tag_[i] = atom->tag[i];
@@ -1098,11 +1029,13 @@ void FixLiquidBridge::post_force(int) {
   if (file_every_ > 0 && update->ntimestep % file_every_ == 0) write_file_row();
 }
 
-// One step of M2. The first pass finds ruptures and new contacts and sums
-// each owned grain's bridges; one allreduce tells every processor whether
-// the (rarer) exchange stages are needed.
+// One step of M2. One pass over the neighbour list collects the bridged
+// or touching contacts; the first stage on them finds ruptures and new
+// contacts and sums each owned grain's bridges; one allreduce tells every
+// processor whether the (rarer) exchange stages are needed.
 void FixLiquidBridge::migration_step() {
   resize_scratch();
+  collect_step_contacts();
   double local[2] = {0.0, 0.0}, global[2];  // ruptures, new contacts
   find_ruptures_and_contacts(local);
   MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, world);
@@ -1115,13 +1048,28 @@ void FixLiquidBridge::migration_step() {
   if (mu_ > 0.0) film_flow_stage();
 }
 
+void FixLiquidBridge::collect_step_contacts() {
+  step_contacts_.clear();  // keeps its storage
+  for_each_contact([&](Contact& c) { step_contacts_.push_back(c); });
+}
+
+// The Laplace pressure of a bridge, computed once per volume it has.
+double FixLiquidBridge::bridge_pressure(Contact& c) {
+  if (c.pressure_volume != *c.volume) {
+    c.pressure = contact_->laplace_pressure(atom->type[c.i], atom->type[c.j], atom->radius[c.i],
+                                            atom->radius[c.j], *c.volume, c.gap);
+    c.pressure_volume = *c.volume;
+  }
+  return c.pressure;
+}
+
 void FixLiquidBridge::sum_bridges_per_grain() {
   std::fill(bridge_sum_.begin(), bridge_sum_.end(), 0.0);
-  for_each_contact([&](Contact& c) {
-    if (*c.volume <= 0.0) return;
+  for (const Contact& c : step_contacts_) {
+    if (*c.volume <= 0.0) continue;
     bridge_sum_[c.i] += *c.volume;
     if (c.j_owned) bridge_sum_[c.j] += *c.volume;
-  });
+  }
 }
 
 /* ------------------------- M2: rupture --------------------------------- */
@@ -1132,19 +1080,8 @@ void FixLiquidBridge::sum_bridges_per_grain() {
 void FixLiquidBridge::find_ruptures_and_contacts(double counts[2]) {
   double* radius = atom->radius;
   int* type = atom->type;
-  auto record_event = [&](int g, const double dir[3], double half_volume) {
-    double* ev = &events_[g * kEventStride];
-    int k = static_cast<int>(ev[0]);
-    if (k == kMaxEvents) {  // rare: merge into the last event (still conserving)
-      ev[1 + 4 * (k - 1) + 3] += half_volume;
-      return;
-    }
-    for (int d = 0; d < 3; ++d) ev[1 + 4 * k + d] = dir[d];
-    ev[1 + 4 * k + 3] = half_volume;
-    ev[0] = k + 1;
-  };
   const double reach = neighbor->contactDistanceFactor - 1.0, skin = neighbor->skin;
-  for_each_contact([&](Contact& c) {
+  for (Contact& c : step_contacts_) {
     const double V = *c.volume;
     if (V <= 0.0) {
       if (c.gap < 0.0) {  // touching without a bridge: a new contact
@@ -1152,7 +1089,7 @@ void FixLiquidBridge::find_ruptures_and_contacts(double counts[2]) {
         if (c.j_owned) new_count_[c.j] += 1.0;
         counts[1] += c.ends();
       }
-      return;
+      continue;
     }
     if (c.gap > 0.0) {  // only a separated bridge can rupture
       const double Ri = radius[c.i], Rj = radius[c.j];
@@ -1160,78 +1097,70 @@ void FixLiquidBridge::find_ruptures_and_contacts(double counts[2]) {
       if (!capillary::bridge_in_reach(s_c, skin, reach, Ri, Rj)) report_out_of_reach(V, s_c);
       if (c.gap >= s_c) {
         const double toward_j[3] = {-c.n[0], -c.n[1], -c.n[2]};
-        record_event(c.i, toward_j, 0.5 * V);
-        if (c.j_owned) record_event(c.j, c.n, 0.5 * V);
+        events(c.i).record(toward_j, 0.5 * V);
+        if (c.j_owned) events(c.j).record(c.n, 0.5 * V);
         counts[0] += c.ends();
         *c.volume = 0.0;
-        return;
+        continue;
       }
     }
     bridge_sum_[c.i] += V;
     if (c.j_owned) bridge_sum_[c.j] += V;
-  });
+  }
 }
 
 // ... then each half goes instantly to that grain's other bridges i with
 // dV_i = A (P_f - P_i) / L_i, or stays as film if there is none.
 void FixLiquidBridge::redistribute_ruptured_liquid() {
   double* radius = atom->radius;
-  int* type = atom->type;
+  const double gamma = contact_->surface_tension();
   const size_t n = static_cast<size_t>(atom->nlocal + atom->nghost);
   std::fill(weight_sums_.begin(), weight_sums_.begin() + n * kMaxEvents, 0.0);
   forward(CommStage::Events, kEventStride);
 
   // Weight of a surviving bridge at grain end g for event k.
   auto weight = [&](int g, const double dir[3], double pressure, int k) {
-    const double* ev = &events_[g * kEventStride + 1 + 4 * k];
-    const double dx = dir[0] - ev[0], dy = dir[1] - ev[1], dz = dir[2] - ev[2];
-    const double L = std::max(radius[g] * std::sqrt(dx * dx + dy * dy + dz * dz),
-                              kMinWeightDistance * radius[g]);
-    const double film_pressure = contact_->surface_tension() / radius[g];
-    return std::max(film_pressure - pressure, 0.0) / L;
-  };
-  auto has_events = [&](int g) { return events_[g * kEventStride] > 0.0; };
-  auto bridge_pressure = [&](const Contact& c) {
-    return contact_->laplace_pressure(type[c.i], type[c.j], radius[c.i], radius[c.j],
-                                      *c.volume, c.gap);
+    return capillary::rupture_weight(radius[g], gamma, dir, events(g).direction(k), pressure);
   };
 
   // Normalisation A per grain and event, summed at owned ends.
-  for_each_contact([&](Contact& c) {
-    if (*c.volume <= 0.0 || !(has_events(c.i) || (c.j_owned && has_events(c.j)))) return;
+  for (Contact& c : step_contacts_) {
+    const GrainEvents ev_i = events(c.i), ev_j = events(c.j);
+    if (*c.volume <= 0.0 || !(ev_i.any() || (c.j_owned && ev_j.any()))) continue;
     const double P = bridge_pressure(c);
     const double toward_j[3] = {-c.n[0], -c.n[1], -c.n[2]};
-    for (int k = 0; k < static_cast<int>(events_[c.i * kEventStride]); ++k)
+    for (int k = 0; k < ev_i.count(); ++k)
       weight_sums_[c.i * kMaxEvents + k] += weight(c.i, toward_j, P, k);
     if (c.j_owned)
-      for (int k = 0; k < static_cast<int>(events_[c.j * kEventStride]); ++k)
+      for (int k = 0; k < ev_j.count(); ++k)
         weight_sums_[c.j * kMaxEvents + k] += weight(c.j, c.n, P, k);
-  });
+  }
   // A grain with no other bridge keeps the liquid as film.
-  for (int g = 0; g < atom->nlocal; ++g)
-    for (int k = 0; k < static_cast<int>(events_[g * kEventStride]); ++k)
-      if (weight_sums_[g * kMaxEvents + k] <= 0.0)
-        film_[g] += events_[g * kEventStride + 1 + 4 * k + 3];
+  for (int g = 0; g < atom->nlocal; ++g) {
+    const GrainEvents ev = events(g);
+    for (int k = 0; k < ev.count(); ++k)
+      if (weight_sums_[g * kMaxEvents + k] <= 0.0) film_[g] += ev.half_volume(k);
+  }
 
   forward(CommStage::Weights, kMaxEvents);
 
   // Every copy of every surviving bridge takes its share from both ends.
-  for_each_contact([&](Contact& c) {
-    if (*c.volume <= 0.0 || !(has_events(c.i) || has_events(c.j))) return;
+  for (Contact& c : step_contacts_) {
+    if (*c.volume <= 0.0 || !(events(c.i).any() || events(c.j).any())) continue;
     const double P = bridge_pressure(c);
     const double toward_j[3] = {-c.n[0], -c.n[1], -c.n[2]};
     double received = 0.0;
     for (int end = 0; end < 2; ++end) {
       const int g = end == 0 ? c.i : c.j;
       const double* dir = end == 0 ? toward_j : c.n;
-      for (int k = 0; k < static_cast<int>(events_[g * kEventStride]); ++k) {
+      const GrainEvents ev = events(g);
+      for (int k = 0; k < ev.count(); ++k) {
         const double A = weight_sums_[g * kMaxEvents + k];
-        if (A > 0.0)
-          received += events_[g * kEventStride + 1 + 4 * k + 3] * weight(g, dir, P, k) / A;
+        if (A > 0.0) received += ev.half_volume(k) * weight(g, dir, P, k) / A;
       }
     }
     *c.volume += received;
-  });
+  }
 }
 
 /* ------------------------- M2: formation ------------------------------- */
@@ -1240,38 +1169,33 @@ void FixLiquidBridge::redistribute_ruptured_liquid() {
 // volume from the two grains' films first, then from their other bridges.
 // A grain's film is liquid swollen by an earlier rupture at positive
 // pressure, so all of it goes into the grain's new bridges; only what is
-// missing to formation_volume/2 per grain end is drawn from its bridges.
+// missing to formation_volume/2 per grain end is drawn from its bridges
+// (capillary::formation_draw). Called only when some processor has a new
+// contact; where no grain end supplies anything the update leaves every
+// volume as it is (new ones 0, the others times exactly 1).
 void FixLiquidBridge::formation_stage() {
-  auto is_candidate = [](const Contact& c) { return *c.volume <= 0.0 && c.gap < 0.0; };
-  double any_local = 0.0, any = 0.0;
   for (int g = 0; g < atom->nlocal; ++g) {
     formation_[2 * g] = formation_[2 * g + 1] = 0.0;
-    const double new_count = new_count_[g], bridge_sum = bridge_sum_[g];
-    if (new_count == 0.0) continue;
-    const double demand = 0.5 * formation_volume_ * new_count;
-    const double from_film = film_[g];
+    if (new_count_[g] == 0.0) continue;
+    const capillary::FormationDraw d =
+        capillary::formation_draw(formation_volume_, new_count_[g], film_[g], bridge_sum_[g]);
     film_[g] = 0.0;
-    const double rest = std::max(demand - from_film, 0.0);
-    const double draw = bridge_sum > 0.0 ? std::min(rest / bridge_sum, kMaxDrawFraction) : 0.0;
-    formation_[2 * g] = (from_film + draw * bridge_sum) / new_count;
-    formation_[2 * g + 1] = draw;
-    any_local += formation_[2 * g];
+    formation_[2 * g] = d.supply;
+    formation_[2 * g + 1] = d.draw_fraction;
   }
-  MPI_Allreduce(&any_local, &any, 1, MPI_DOUBLE, MPI_SUM, world);
-  if (any == 0.0) return;
 
   forward(CommStage::Formation, 2);
 
   double local_formed = 0.0;
-  for_each_contact([&](Contact& c) {
+  for (Contact& c : step_contacts_) {
     const double supply_i = formation_[2 * c.i], supply_j = formation_[2 * c.j];
-    if (is_candidate(c)) {
+    if (*c.volume <= 0.0 && c.gap < 0.0) {  // a new contact
       *c.volume = supply_i + supply_j;
       if (*c.volume > 0.0) local_formed += c.ends();
     } else if (*c.volume > 0.0) {
       *c.volume *= 1.0 - formation_[2 * c.i + 1] - formation_[2 * c.j + 1];
     }
-  });
+  }
   double formed = 0.0;
   MPI_Allreduce(&local_formed, &formed, 1, MPI_DOUBLE, MPI_SUM, world);
   formations_ += formed;
@@ -1282,15 +1206,9 @@ void FixLiquidBridge::formation_stage() {
 // Film flow (doc/physics.md section 3): dV_i/dt = mu sum_j (P_j - P_i) over the
 // bridges j sharing a grain with i; per grain end this is S_g - n_g P_i.
 void FixLiquidBridge::film_flow_stage() {
-  double* radius = atom->radius;
-  int* type = atom->type;
-  auto bridge_pressure = [&](const Contact& c) {
-    return contact_->laplace_pressure(type[c.i], type[c.j], radius[c.i], radius[c.j],
-                                      *c.volume, c.gap);
-  };
   std::fill(pressure_sums_.begin(), pressure_sums_.begin() + 2 * (atom->nlocal + atom->nghost), 0.0);
-  for_each_contact([&](Contact& c) {
-    if (*c.volume <= 0.0) return;
+  for (Contact& c : step_contacts_) {
+    if (*c.volume <= 0.0) continue;
     const double P = bridge_pressure(c);
     pressure_sums_[2 * c.i] += P;
     pressure_sums_[2 * c.i + 1] += 1.0;
@@ -1298,16 +1216,18 @@ void FixLiquidBridge::film_flow_stage() {
       pressure_sums_[2 * c.j] += P;
       pressure_sums_[2 * c.j + 1] += 1.0;
     }
-  });
+  }
   forward(CommStage::Pressure, 2);
   const double rate = mu_ * update->dt;
-  for_each_contact([&](Contact& c) {
+  for (Contact& c : step_contacts_) {
     const double V = *c.volume;
-    if (V <= 0.0) return;
-    const double P = bridge_pressure(c);
-    const double dV = rate * (pressure_sums_[2 * c.i] - pressure_sums_[2 * c.i + 1] * P +
-                              pressure_sums_[2 * c.j] - pressure_sums_[2 * c.j + 1] * P);
-    if (V + dV <= 0.5 * V) {
+    if (V <= 0.0) continue;
+    const double P = bridge_pressure(c);  // kept from the pass above
+    const double dV = capillary::film_flow_increment(rate, pressure_sums_[2 * c.i],
+                                                     pressure_sums_[2 * c.i + 1],
+                                                     pressure_sums_[2 * c.j],
+                                                     pressure_sums_[2 * c.j + 1], P);
+    if (!capillary::film_flow_step_stable(V, dV)) {
       char msg[384];
       snprintf(msg, sizeof msg,
                "Fix liquid/bridge (id %s): film flow is unstable with mu = %g and timestep %g "
@@ -1316,7 +1236,7 @@ void FixLiquidBridge::film_flow_stage() {
       error->one(FLERR, msg);
     }
     *c.volume = V + dV;
-  });
+  }
 }
 
 /* ------------------------- M1: suction --------------------------------- */
@@ -1326,31 +1246,32 @@ void FixLiquidBridge::film_flow_stage() {
 void FixLiquidBridge::suction_step(bool solve) {
   double* radius = atom->radius;
   int* type = atom->type;
+  collect_step_contacts();
+  const double reach = neighbor->contactDistanceFactor - 1.0, skin = neighbor->skin;
   if (!solve) {
     // Between solves: a bridge stretched past s_c gives V/2 to each grain
     // as film, collected into the bridges at the next solve.
     double local_ruptures = 0.0;
-    const double reach = neighbor->contactDistanceFactor - 1.0, skin = neighbor->skin;
-    for_each_contact([&](Contact& c) {
+    for (Contact& c : step_contacts_) {
       const double V = *c.volume;
-      if (V <= 0.0) return;
+      if (V <= 0.0) continue;
       const double s_c =
           contact_->rupture_distance(type[c.i], type[c.j], radius[c.i], radius[c.j], V);
       if (!capillary::bridge_in_reach(s_c, skin, reach, radius[c.i], radius[c.j]))
         report_out_of_reach(V, s_c);
-      if (c.gap < s_c) return;
+      if (c.gap < s_c) continue;
       film_[c.i] += 0.5 * V;
       if (c.j_owned) film_[c.j] += 0.5 * V;
       local_ruptures += c.ends();
       *c.volume = 0.0;
-    });
+    }
     double global = 0.0;
     MPI_Allreduce(&local_ruptures, &global, 1, MPI_DOUBLE, MPI_SUM, world);
     ruptures_ += global;
     return;
   }
   double in_bridges, in_films, nbridges;
-  const double total = totals(in_bridges, in_films, nbridges);
+  const double total = totals(in_bridges, in_films, nbridges, true);
   // M1 holds all liquid in one balance: check it before redistributing.
   const double expected = initial_total_ + added_ - removed_;
   if (std::fabs(total - expected) > 1e-9 * std::max(balance_reference(), total)) {
@@ -1366,13 +1287,10 @@ void FixLiquidBridge::suction_step(bool solve) {
   suction_pressure_ = P;
   // Every candidate contact takes V(P, s); the rest of the liquid waits as film.
   double local[3] = {0.0, 0.0, 0.0}, global[3];  // sum, formed, ruptured
-  const double reach = neighbor->contactDistanceFactor - 1.0, skin = neighbor->skin;
-  for_each_contact([&](Contact& c) {
+  for (Contact& c : step_contacts_) {  // all candidates: bridged or touching
     const double before = *c.volume;
     const bool candidate = before > 0.0 || c.gap < 0.0;
-    const double V = candidate ? contact_->volume_at_pressure(type[c.i], type[c.j], radius[c.i],
-                                                              radius[c.j], P, c.gap)
-                               : 0.0;
+    const double V = candidate ? suction_volume(c, P, nullptr) : 0.0;
     *c.volume = V;
     if (V > 0.0) {  // in reach until the next solve (with a skin's margin)
       const double s_c =
@@ -1383,7 +1301,7 @@ void FixLiquidBridge::suction_step(bool solve) {
     local[0] += V * c.ends();
     if (V > 0.0 && before <= 0.0) local[1] += c.ends();
     if (V <= 0.0 && before > 0.0) local[2] += c.ends();
-  });
+  }
   MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_SUM, world);
   formations_ += global[1];
   ruptures_ += global[2];
@@ -1397,53 +1315,79 @@ void FixLiquidBridge::suction_step(bool solve) {
     film_[i] = (atom->mask[i] & groupbit) ? rest_per_grain : 0.0;
 }
 
+// V(P, s) of a contact for model M1, and (if asked) dV/dP at fixed gap, 0
+// where there is no bridge. The slope is a one-sided difference in P until
+// LaplaceTable::volume hands out its own derivative.
+double FixLiquidBridge::suction_volume(const Contact& c, double pressure,
+                                       double* dvolume_dpressure) {
+  const int ti = atom->type[c.i], tj = atom->type[c.j];
+  const double Ri = atom->radius[c.i], Rj = atom->radius[c.j];
+  const double V = contact_->volume_at_pressure(ti, tj, Ri, Rj, pressure, c.gap);
+  if (dvolume_dpressure) {
+    *dvolume_dpressure = 0.0;
+    if (V > 0.0) {
+      const double dP = 1e-6 * pressure;  // P < 0: towards less suction
+      const double V2 = contact_->volume_at_pressure(ti, tj, Ri, Rj, pressure - dP, c.gap);
+      if (V2 > 0.0) *dvolume_dpressure = (V2 - V) / (-dP);
+    }
+  }
+  return V;
+}
+
 // Root of sum_i V(P, s_i) = total in x = ln(-P / (gamma/<R>)), the volumes
-// falling as the suction rises. Bracketed from the last pressure outwards
-// (the table has no bridges for suctions so low that V leaves its range),
-// then narrowed by the Illinois false-position method. sum V(P) jumps where
-// a bridge starts to exist, so the side holding at most the total is
-// returned. Returns 0 if no bridge can exist.
+// falling as the suction rises: a bracketed, safeguarded Newton iteration
+// (capillary::solve_suction_root) from the last pressure, with the slope
+// sum_i dV_i/dP * dP/dx, one allreduce per iteration over the step's
+// contacts. sum V(P) jumps where a bridge starts to exist, so the side
+// holding at most the total is returned. Returns 0 if no bridge can exist.
 double FixLiquidBridge::solve_suction_pressure(double total) {
   double* radius = atom->radius;
-  int* type = atom->type;
   double rsum_local[2] = {0.0, 0.0}, rsum[2];
   for (int i = 0; i < atom->nlocal; ++i)
     if (atom->mask[i] & groupbit) { rsum_local[0] += radius[i]; rsum_local[1] += 1.0; }
   MPI_Allreduce(rsum_local, rsum, 2, MPI_DOUBLE, MPI_SUM, world);
   if (rsum[1] == 0.0) return 0.0;
   const double scale = contact_->surface_tension() / (rsum[0] / rsum[1]);
-  auto excess = [&](double x) {  // liquid the bridges hold at x, minus the total
+  auto excess = [&](double x) {  // liquid held at x minus the total, and d/dx
     const double P = -scale * std::exp(x);
-    double local = 0.0, global = 0.0;
-    for_each_contact([&](Contact& c) {
-      if (*c.volume > 0.0 || c.gap < 0.0)
-        local += c.ends() * contact_->volume_at_pressure(type[c.i], type[c.j], radius[c.i],
-                                                         radius[c.j], P, c.gap);
-    });
-    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, world);
-    return global - total;
+    double local[2] = {0.0, 0.0}, global[2];
+    for (const Contact& c : step_contacts_) {
+      if (!(*c.volume > 0.0 || c.gap < 0.0)) continue;  // (the list's rule, to round-off)
+      double dVdP = 0.0;
+      local[0] += c.ends() * suction_volume(c, P, &dVdP);
+      local[1] += c.ends() * dVdP;
+    }
+    MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, world);
+    ++suction_evaluations_;
+    return capillary::ValueAndSlope{global[0] - total, global[1] * P};  // dP/dx = P
   };
   const double x_min = std::log(1e-3), x_max = std::log(1e6);
   double x0 = suction_pressure_ < 0.0 ? std::log(-suction_pressure_ / scale) : std::log(10.0);
   x0 = std::min(std::max(x0, x_min), x_max);
-  Bracket b;
-  switch (bracket_suction(excess, x0, x_min, x_max, total, b)) {
-    case BracketResult::Found: return -scale * std::exp(illinois_root(excess, b, 1e-10));
-    case BracketResult::HoldsLess: return -scale * std::exp(b.hi);  // rest waits as film
-    case BracketResult::NoBridge: break;
+  double x = x0;
+  switch (capillary::solve_suction_root(excess, x0, x_min, x_max, total, kSuctionTolerance, x)) {
+    case capillary::BracketResult::Found:
+    case capillary::BracketResult::HoldsLess:  // the rest waits as film
+      return -scale * std::exp(x);
+    case capillary::BracketResult::NoBridge: break;
   }
   return 0.0;
 }
 
 /* ------------------------- outputs ------------------------------------- */
 
-double FixLiquidBridge::totals(double& in_bridges, double& in_films, double& nbridges) {
+double FixLiquidBridge::totals(double& in_bridges, double& in_films, double& nbridges,
+                               bool step_contacts) {
   double local[3] = {0.0, 0.0, 0.0}, global[3];
-  for_each_contact([&](Contact& c) {
+  auto add = [&](const Contact& c) {
     if (*c.volume <= 0.0) return;
     local[0] += *c.volume * c.ends();
     local[2] += c.ends();
-  });
+  };
+  if (step_contacts)
+    for (const Contact& c : step_contacts_) add(c);
+  else
+    for_each_contact(add);
   for (int i = 0; i < atom->nlocal; ++i) local[1] += film_value(film_[i]);
   MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_SUM, world);
   in_bridges = global[0];

@@ -24,6 +24,42 @@ FixStyle(liquid/bridge,FixLiquidBridge)
 #include "ghost_image_provider.h"
 #include "liquid_bridge_contact.h"
 
+namespace liquid {
+
+/// The rupture events of one grain end in a step, a view of its row of the
+/// per-grain buffer: a count, then per event the unit vector towards the
+/// ruptured bridge and the half volume it left.
+class GrainEvents {
+ public:
+  static const int kMax = 4;                  // ruptures per grain per step kept apart
+  static const int kStride = 4 * kMax + 1;    // doubles per grain
+  static int direction_offset(int k) { return 1 + 4 * k; }
+
+  explicit GrainEvents(double* row) : row_(row) {}
+  int count() const { return static_cast<int>(row_[0]); }
+  bool any() const { return row_[0] > 0.0; }
+  const double* direction(int k) const { return row_ + direction_offset(k); }
+  double half_volume(int k) const { return row_[direction_offset(k) + 3]; }
+  void clear() { row_[0] = 0.0; }
+  /// A further event; beyond kMax (rare) merged into the last one, which
+  /// still conserves the liquid.
+  void record(const double direction[3], double half_volume) {
+    const int k = count();
+    if (k == kMax) {
+      row_[direction_offset(k - 1) + 3] += half_volume;
+      return;
+    }
+    for (int d = 0; d < 3; ++d) row_[direction_offset(k) + d] = direction[d];
+    row_[direction_offset(k) + 3] = half_volume;
+    row_[0] = k + 1;
+  }
+
+ private:
+  double* row_;
+};
+
+}  // namespace liquid
+
 namespace LAMMPS_NS {
 
 class FixLiquidBridge : public Fix {
@@ -114,6 +150,7 @@ class FixLiquidBridge : public Fix {
   double initial_total_ = 0.0;
   double ruptures_ = 0.0, formations_ = 0.0;
   double suction_pressure_ = 0.0;  // M1 Laplace pressure [Pa]
+  long suction_evaluations_ = 0;   // M1: passes of the root find (LIQUID_FIX_STATS)
   // The balance (doc, "Conservation"): liquid given to created grains,
   // liquid of grains that left or were deleted, bridges LIGGGHTS dropped.
   double added_ = 0.0, removed_ = 0.0, lost_bridges_ = 0.0;
@@ -131,9 +168,11 @@ class FixLiquidBridge : public Fix {
   bigint last_written_step_ = -1;
 
   // Per-grain scratch for the parallel pattern (doc/physics.md section 5).
-  static const int kMaxEvents = 4;  // ruptures per grain per step kept apart
-  static const int kEventStride = 4 * kMaxEvents + 1;
-  std::vector<double> events_;       // per grain: count, then (n_x,n_y,n_z,V/2)
+  using GrainEvents = liquid::GrainEvents;
+  static const int kMaxEvents = GrainEvents::kMax;
+  static const int kEventStride = GrainEvents::kStride;
+  std::vector<double> events_;       // per grain: a GrainEvents row
+  GrainEvents events(int g) { return GrainEvents(&events_[g * kEventStride]); }
   std::vector<double> weight_sums_;  // per grain and event: sum of weights
   std::vector<double> formation_;    // per grain: supply per new bridge, draw fraction
   std::vector<double> pressure_sums_;// per grain: sum of P, number of bridges
@@ -171,15 +210,44 @@ class FixLiquidBridge : public Fix {
   void film_flow_stage();
   void resize_scratch();
   void forward(CommStage stage, int per_atom);
-  double totals(double& in_bridges, double& in_films, double& nbridges);
+  double totals(double& in_bridges, double& in_films, double& nbridges,
+                bool step_contacts = false);
   double grain_solid_volume_sum(double& ngrains);
   double solve_suction_pressure(double liquid_in_bridges);
+
+  // One entry of the pair's neighbour list, with its geometry.
+  struct Contact {
+    int i, j;           // local indices; i is owned, j owned or ghost
+    bool j_owned;
+    double* volume;     // the bridge volume in the contact history
+    double n[3];        // unit vector from j to i
+    double r, gap;      // centre distance, surface gap (< 0: overlap)
+    // The Laplace pressure, kept for the volume it was computed at.
+    double pressure = 0.0, pressure_volume = -1.0;
+    double ends() const { return j_owned ? 1.0 : 0.5; }  // share counted here
+  };
+  // The bridged or touching contacts of this step, collected by one pass
+  // over the neighbour list at the start of post_force (positions do not
+  // change within it); the later stages walk only these. Reused storage.
+  std::vector<Contact> step_contacts_;
+  void collect_step_contacts();
+  double bridge_pressure(Contact& c);
+  double suction_volume(const Contact& c, double pressure, double* dvolume_dpressure);
 
   template <typename F>
   void for_each_contact(F&& visit, bool all_pairs = false);
 };
 
 }  // namespace LAMMPS_NS
+
+namespace liquid {
+/// Hands the contact physics and the history offset of the bridge volume to
+/// fix liquid/bridge; stops with an ERROR if the deck has no such fix.
+/// Called by cohesion liquid/bridge at pair init; defined in
+/// fix_liquid_bridge.cpp.
+void connect_fix_liquid_bridge(LAMMPS_NS::LAMMPS* lmp, const LiquidBridgeContact& contact,
+                               int volume_history_offset);
+}  // namespace liquid
 
 #endif
 #endif

@@ -89,10 +89,7 @@ class LiquidBridgeContact {
   std::vector<const capillary::LaplaceTable*> tables_;
 };
 
-/// Hands the contact physics and the history offset of the bridge volume to
-/// fix liquid/bridge; stops with an ERROR if the deck has no such fix.
-/// Defined in fix_liquid_bridge.cpp.
-void connect_fix_liquid_bridge(LAMMPS_NS::LAMMPS* lmp, const LiquidBridgeContact& contact,
-                               int volume_history_offset);
+// connect_fix_liquid_bridge(), which hands this to fix liquid/bridge, is
+// declared with the fix (fix_liquid_bridge.h).
 
 }  // namespace liquid

@@ -1,0 +1,180 @@
+// Liquid-migration rules of fix liquid/bridge: see migration.h.
+#include "capillary/migration.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace capillary {
+
+double rupture_weight(double radius, double surface_tension, const double direction[3],
+                      const double rupture_direction[3], double pressure) {
+  const double dx = direction[0] - rupture_direction[0];
+  const double dy = direction[1] - rupture_direction[1];
+  const double dz = direction[2] - rupture_direction[2];
+  const double L = std::max(radius * std::sqrt(dx * dx + dy * dy + dz * dz),
+                            kMinWeightDistance * radius);
+  const double film_pressure = surface_tension / radius;
+  return std::max(film_pressure - pressure, 0.0) / L;
+}
+
+FormationDraw formation_draw(double formation_volume, double new_bridges, double film,
+                             double bridge_sum) {
+  const double demand = 0.5 * formation_volume * new_bridges;
+  const double rest = std::max(demand - film, 0.0);
+  const double draw = bridge_sum > 0.0 ? std::min(rest / bridge_sum, kMaxDrawFraction) : 0.0;
+  return {(film + draw * bridge_sum) / new_bridges, draw};
+}
+
+BracketResult bracket_suction(const std::function<double(double)>& f, double x0, double x_min,
+                              double x_max, double total, SuctionBracket& b) {
+  b.lo = b.hi = x0;
+  b.f_lo = b.f_hi = f(x0);
+  double step = 0.05;
+  if (b.f_hi > 0.0) {  // too much liquid held: more suction
+    while (b.f_hi > 0.0) {
+      if (b.hi >= x_max) return BracketResult::NoBridge;
+      b.lo = b.hi;
+      b.f_lo = b.f_hi;
+      b.hi = std::min(b.hi + step, x_max);
+      b.f_hi = f(b.hi);
+      step *= 2.0;
+    }
+    return BracketResult::Found;
+  }
+  while (b.f_lo <= 0.0) {  // too little: less suction
+    if (b.lo <= x_min) return BracketResult::HoldsLess;
+    b.hi = b.lo;
+    b.f_hi = b.f_lo;
+    b.lo = std::max(b.lo - step, x_min);
+    b.f_lo = f(b.lo);
+    step *= 2.0;
+    if (b.f_lo <= -total)  // past the table's volume range: no bridge at all there
+      return b.f_hi > -total ? BracketResult::HoldsLess : BracketResult::NoBridge;
+  }
+  return BracketResult::Found;
+}
+
+double illinois_root(const std::function<double(double)>& f, SuctionBracket b,
+                     double tolerance) {
+  int side = 0;
+  for (int it = 0; it < 100 && b.hi - b.lo > tolerance; ++it) {
+    double mid = (b.lo * b.f_hi - b.hi * b.f_lo) / (b.f_hi - b.f_lo);
+    if (!(mid > b.lo && mid < b.hi)) mid = 0.5 * (b.lo + b.hi);
+    const double f_mid = f(mid);
+    if (f_mid > 0.0) {
+      b.lo = mid;
+      b.f_lo = f_mid;
+      if (side == -1) b.f_hi *= 0.5;
+      side = -1;
+    } else {
+      b.hi = mid;
+      b.f_hi = f_mid;
+      if (side == 1) b.f_lo *= 0.5;
+      side = 1;
+    }
+  }
+  return b.hi;
+}
+
+double newton_root(const std::function<ValueAndSlope(double)>& f, SuctionBracket b,
+                   double tolerance, int* evaluations) {
+  // Start at the end nearer the root (in f), where the slope is needed.
+  const double x = std::fabs(b.f_lo) < std::fabs(b.f_hi) ? b.lo : b.hi;
+  const double r = newton_root_from(f, b, x, f(x), tolerance, evaluations);
+  if (evaluations) ++*evaluations;
+  return r;
+}
+
+double newton_root_from(const std::function<ValueAndSlope(double)>& f, SuctionBracket b,
+                        double x, ValueAndSlope v, double tolerance, int* evaluations) {
+  int calls = 0;
+  // The last two steps, as in Numerical Recipes' rtsafe: Newton is kept
+  // while each step is at most half the one before the last.
+  double dx = b.hi - b.lo, dx_old = dx;
+  for (int it = 0; it < 200; ++it) {
+    if (v.f > 0.0) {
+      b.lo = x;
+      b.f_lo = v.f;
+    } else {
+      b.hi = x;
+      b.f_hi = v.f;
+    }
+    if (b.hi - b.lo <= tolerance) break;
+    double step = (v.df < 0.0 && std::isfinite(v.df)) ? -v.f / v.df : HUGE_VAL;
+    // A step within the tolerance: go just across the root, so that the
+    // bracket closes from both sides.
+    if (std::fabs(step) < 0.5 * tolerance) step = (step >= 0.0 ? 0.5 : -0.5) * tolerance;
+    const double newton = x + step;
+    dx_old = dx;
+    // Bisection where Newton leaves the bracket or slows down (f jumps
+    // where a bridge ceases to exist: there only bisection helps).
+    if (!(newton > b.lo && newton < b.hi) || std::fabs(2.0 * step) > std::fabs(dx_old)) {
+      dx = 0.5 * (b.hi - b.lo);
+      x = b.lo + dx;
+    } else {
+      dx = step;
+      x = newton;
+    }
+    v = f(x);
+    ++calls;
+  }
+  if (evaluations) *evaluations = calls;
+  return b.hi;
+}
+
+BracketResult solve_suction_root(const std::function<ValueAndSlope(double)>& f, double x0,
+                                 double x_min, double x_max, double total, double tolerance,
+                                 double& root, int* evaluations) {
+  int calls = 1;
+  double x = x0;
+  ValueAndSlope v = f(x);
+  SuctionBracket b{x, v.f, x, v.f};
+  double cap = 0.05;  // the walk of bracket_suction, as the longest step
+  const bool up = v.f > 0.0;  // too much liquid held: more suction
+  for (;;) {
+    if (up ? v.f <= 0.0 : v.f > 0.0) break;  // the sign changed: bracketed
+    if (up && x >= x_max) {
+      if (evaluations) *evaluations = calls;
+      return BracketResult::NoBridge;
+    }
+    if (!up && x <= x_min) {
+      root = b.hi;
+      if (evaluations) *evaluations = calls;
+      return BracketResult::HoldsLess;
+    }
+    // A Newton step, a little longer (f is convex in x, so that Newton from
+    // the side holding too much falls short of the root), at most the walk's.
+    double step = (v.df < 0.0 && std::isfinite(v.df)) ? -1.2 * v.f / v.df : (up ? cap : -cap);
+    if (std::fabs(step) > cap || (up ? step <= 0.0 : step >= 0.0)) step = up ? cap : -cap;
+    if (std::fabs(step) < tolerance) step = up ? tolerance : -tolerance;
+    x = up ? std::min(x + step, x_max) : std::max(x + step, x_min);
+    v = f(x);
+    ++calls;
+    cap *= 2.0;
+    if (up) {
+      b.lo = b.hi;
+      b.f_lo = b.f_hi;
+      b.hi = x;
+      b.f_hi = v.f;
+    } else {
+      b.hi = b.lo;
+      b.f_hi = b.f_lo;
+      b.lo = x;
+      b.f_lo = v.f;
+      if (v.f <= -total) {  // past the table's volume range: no bridge at all there
+        if (evaluations) *evaluations = calls;
+        if (b.f_hi > -total) {
+          root = b.hi;
+          return BracketResult::HoldsLess;
+        }
+        return BracketResult::NoBridge;
+      }
+    }
+  }
+  int more = 0;
+  root = newton_root_from(f, b, x, v, tolerance, &more);
+  if (evaluations) *evaluations = calls + more;
+  return BracketResult::Found;
+}
+
+}  // namespace capillary
