@@ -1316,8 +1316,9 @@ void FixLiquidBridge::suction_step(bool solve) {
 }
 
 // V(P, s) of a contact for model M1, and (if asked) dV/dP at fixed gap, 0
-// where there is no bridge. The slope is a one-sided difference in P until
-// LaplaceTable::volume hands out its own derivative.
+// where there is no bridge. Until LaplaceTable::volume hands out its own
+// derivative, the slope is 1 / (dP/dV) from a difference of the table's
+// (fast) pressure lookup at V and at a slightly larger volume.
 double FixLiquidBridge::suction_volume(const Contact& c, double pressure,
                                        double* dvolume_dpressure) {
   const int ti = atom->type[c.i], tj = atom->type[c.j];
@@ -1326,9 +1327,10 @@ double FixLiquidBridge::suction_volume(const Contact& c, double pressure,
   if (dvolume_dpressure) {
     *dvolume_dpressure = 0.0;
     if (V > 0.0) {
-      const double dP = 1e-6 * pressure;  // P < 0: towards less suction
-      const double V2 = contact_->volume_at_pressure(ti, tj, Ri, Rj, pressure - dP, c.gap);
-      if (V2 > 0.0) *dvolume_dpressure = (V2 - V) / (-dP);
+      const double dV = 1e-6 * V;
+      const double dP = contact_->laplace_pressure(ti, tj, Ri, Rj, V + dV, c.gap) -
+                        contact_->laplace_pressure(ti, tj, Ri, Rj, V, c.gap);
+      if (dP > 0.0) *dvolume_dpressure = dV / dP;  // stable branch: P rises with V
     }
   }
   return V;

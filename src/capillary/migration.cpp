@@ -102,13 +102,15 @@ double newton_root_from(const std::function<ValueAndSlope(double)>& f, SuctionBr
     if (b.hi - b.lo <= tolerance) break;
     double step = (v.df < 0.0 && std::isfinite(v.df)) ? -v.f / v.df : HUGE_VAL;
     // A step within the tolerance: go just across the root, so that the
-    // bracket closes from both sides.
-    if (std::fabs(step) < 0.5 * tolerance) step = (step >= 0.0 ? 0.5 : -0.5) * tolerance;
+    // bracket closes from both sides (always taken: it ends the search).
+    const bool last = std::fabs(step) < 0.5 * tolerance;
+    if (last) step = (step >= 0.0 ? 0.5 : -0.5) * tolerance;
     const double newton = x + step;
     dx_old = dx;
     // Bisection where Newton leaves the bracket or slows down (f jumps
     // where a bridge ceases to exist: there only bisection helps).
-    if (!(newton > b.lo && newton < b.hi) || std::fabs(2.0 * step) > std::fabs(dx_old)) {
+    if (!(newton > b.lo && newton < b.hi) ||
+        (!last && std::fabs(2.0 * step) > std::fabs(dx_old))) {
       dx = 0.5 * (b.hi - b.lo);
       x = b.lo + dx;
     } else {
@@ -142,11 +144,12 @@ BracketResult solve_suction_root(const std::function<ValueAndSlope(double)>& f, 
       if (evaluations) *evaluations = calls;
       return BracketResult::HoldsLess;
     }
-    // A Newton step, a little longer (f is convex in x, so that Newton from
-    // the side holding too much falls short of the root), at most the walk's.
-    double step = (v.df < 0.0 && std::isfinite(v.df)) ? -1.2 * v.f / v.df : (up ? cap : -cap);
+    // A Newton step, at most the walk's; one within the tolerance goes just
+    // across the root (from the side holding too much, f being convex in x,
+    // Newton approaches the root without crossing it).
+    double step = (v.df < 0.0 && std::isfinite(v.df)) ? -v.f / v.df : (up ? cap : -cap);
     if (std::fabs(step) > cap || (up ? step <= 0.0 : step >= 0.0)) step = up ? cap : -cap;
-    if (std::fabs(step) < tolerance) step = up ? tolerance : -tolerance;
+    if (std::fabs(step) < 0.5 * tolerance) step = (up ? 0.5 : -0.5) * tolerance;
     x = up ? std::min(x + step, x_max) : std::max(x + step, x_min);
     v = f(x);
     ++calls;

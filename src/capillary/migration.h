@@ -103,8 +103,9 @@ double newton_root_from(const std::function<ValueAndSlope(double)>& f, SuctionBr
                         int* evaluations = nullptr);
 
 /// M1's whole root find from the last root x0: walks towards the root by
-/// Newton steps (a little longer than Newton's, at most the doubling steps of
-/// bracket_suction) until f changes sign, then newton_root_from. The same
+/// Newton steps (at most the doubling steps of bracket_suction; one shorter
+/// than half the tolerance goes that far, across the root) until f changes
+/// sign, then newton_root_from. The same
 /// outcomes as bracket_suction: Found (root set), HoldsLess (root = the
 /// smallest suction tried where f <= 0, or below which no bridge exists),
 /// NoBridge (root not set).
