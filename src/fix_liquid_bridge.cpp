@@ -1474,7 +1474,9 @@ void FixLiquidBridge::bridge_rows(std::vector<BridgeRow>& rows) {
 double FixLiquidBridge::memory_usage() {
   return atom->nmax * (sizeof(double) + sizeof(int)) +
          (events_.capacity() + weight_sums_.capacity() + formation_.capacity() +
-          pressure_sums_.capacity()) * sizeof(double);
+          pressure_sums_.capacity() + new_count_.capacity() + bridge_sum_.capacity()) *
+             sizeof(double) +
+         step_contacts_.capacity() * sizeof(Contact);
 }
 
 void FixLiquidBridge::grow_arrays(int nmax) {
