@@ -71,6 +71,7 @@ struct ReplacedState {
   bool before_valid;
   double before_total, before_grains;
   bigint last_written_step;
+  bigint removed_at_step;  // to tell a state left from before `clear`
   std::string file_path;
   std::vector<int> tags, history_tags;
   std::vector<double> films;
@@ -181,6 +182,7 @@ void FixLiquidBridge::pre_delete(bool unfixflag) {
   st.before_total = before_total_;
   st.before_grains = before_grains_;
   st.last_written_step = last_written_step_;
+  st.removed_at_step = update->ntimestep;
   st.file_path = file_path_;
   const int nlocal = atom->nlocal;
   st.tags.assign(atom->tag, atom->tag + nlocal);
@@ -203,6 +205,24 @@ void FixLiquidBridge::adopt_state_of_replaced_fix() {
   int found_local = it != states.end(), found = 0;
   MPI_Allreduce(&found_local, &found, 1, MPI_INT, MPI_MAX, world);
   if (!found) return;
+  // `clear` sets the step back to 0 and starts a new simulation; a state
+  // left by a fix removed before it belongs to the old one. liggghts-liquid
+  // forgets such states at `clear` itself (forget_replaced_states); a
+  // LIGGGHTS built from source with this package has no such hook.
+  bigint removed_local = found_local ? it->removed_at_step : -1, removed = -1;
+  MPI_Allreduce(&removed_local, &removed, 1, MPI_LMP_BIGINT, MPI_MAX, world);
+  if (update->ntimestep < removed) {
+    if (found_local) states.erase(it);
+    if (comm->me == 0) {
+      char msg[384];
+      snprintf(msg, sizeof msg,
+               "Fix liquid/bridge (id %s): ignores the liquid of a fix liquid/bridge removed "
+               "at step " BIGINT_FORMAT " (the step is now " BIGINT_FORMAT ", e.g. after "
+               "clear): this fix starts afresh", id, removed, update->ntimestep);
+      error->warning(FLERR, msg);
+    }
+    return;
+  }
   const int nlocal = atom->nlocal;
   int same_local = found_local && static_cast<int>(it->tags.size()) == nlocal &&
                    std::equal(it->tags.begin(), it->tags.end(), atom->tag);
@@ -469,11 +489,11 @@ double FixLiquidBridge::grain_solid_volume_sum(double& ngrains) {
 double FixLiquidBridge::required_contact_distance_factor() {
   double ngrains = 0.0;
   const double solid = grain_solid_volume_sum(ngrains);
-  double r_local[2] = {1e300, -1e300}, r[2];  // smallest radius, minus the largest
+  double r_local[2] = {1e300, 1e300}, r[2];  // smallest radius, minus the largest
   for (int i = 0; i < atom->nlocal; ++i)
     if (atom->mask[i] & groupbit) {
       r_local[0] = std::min(r_local[0], atom->radius[i]);
-      r_local[1] = std::max(r_local[1], -atom->radius[i]);
+      r_local[1] = std::min(r_local[1], -atom->radius[i]);
     }
   MPI_Allreduce(r_local, r, 2, MPI_DOUBLE, MPI_MIN, world);
   double rmin = r[0], rmax = -r[1];
@@ -500,11 +520,12 @@ double FixLiquidBridge::required_contact_distance_factor() {
   for (int t = 1; t <= atom->ntypes; ++t)
     for (int u = 1; u <= atom->ntypes; ++u)
       theta_max = std::max(theta_max, contact_->contact_angle(t, u));
-  // Largest s_c among pairs of the smallest grains (s_c grows with R for
-  // Willett's law, so use the largest radius there).
+  // Largest s_c, reached between the smallest grains: Lian's s_c does not
+  // depend on R, Willett's (V^(1/3) + 0.1 V^(2/3) / R) falls as R grows;
+  // and the reach is a factor on R_i + R_j, smallest for them too.
   rmin_ = rmin;
   rmax_ = rmax;
-  const capillary::BridgeParams p{rmax, rmax, theta_max, contact_->surface_tension()};
+  const capillary::BridgeParams p{rmin, rmin, theta_max, contact_->surface_tension()};
   const double s_c = capillary::rupture_distance(contact_->rupture_law(), p, max_bridge_volume_);
   // LIGGGHTS keeps a pair's history at a neighbour-list rebuild only while
   // its gap is inside the reach, and a bridge may have stretched by up to a
@@ -555,6 +576,7 @@ void FixLiquidBridge::init() {
                                   "max_bridge_volume (internal: cohesion model did not "
                                   "register it)");
   contact_->prepare_tables(rmin_, rmax_);
+  table_nodes_at_init_ = built_table_nodes();
   if (model_ == Model::Suction && contact_->force_law() == capillary::ForceLaw::Off && comm->me == 0)
     error->warning(FLERR, "Fix liquid/bridge: model suction with capillary_force off");
 }
@@ -693,10 +715,23 @@ void FixLiquidBridge::setup(int) {
   if (file_every_ > 0 && update->ntimestep % file_every_ == 0) write_file_row();
 }
 
+// Radius-ratio nodes built so far in the tables of all atom-type pairs.
+int FixLiquidBridge::built_table_nodes() const {
+  int nodes = 0;
+  for (int t = 1; t <= atom->ntypes; ++t)
+    for (int u = t; u <= atom->ntypes; ++u) nodes += contact_->table(t, u).built_nodes();
+  return nodes;
+}
+
 void FixLiquidBridge::post_run() {
-  if (getenv("LIQUID_FIX_STATS") && comm->me == 0 && screen)
+  if (getenv("LIQUID_FIX_STATS") && comm->me == 0 && screen) {
     fprintf(screen, "fix liquid/bridge: %ld root-find passes of model suction\n",
             suction_evaluations_);
+    // init prepares every radius ratio of the grains' range: none should be
+    // built inside the run (each costs 0.2-0.9 s of Young-Laplace solves)
+    fprintf(screen, "fix liquid/bridge: %d Young-Laplace table nodes built during the run\n",
+            contact_ ? built_table_nodes() - table_nodes_at_init_ : 0);
+  }
   if (!initialized_ || !pair_) return;
   measure_before_rebuild();  // grains may be deleted before the next run
   for (int i = 0; i < atom->nlocal; ++i) history_tag_[i] = atom->tag[i];
@@ -1316,24 +1351,12 @@ void FixLiquidBridge::suction_step(bool solve) {
 }
 
 // V(P, s) of a contact for model M1, and (if asked) dV/dP at fixed gap, 0
-// where there is no bridge. Until LaplaceTable::volume hands out its own
-// derivative, the slope is 1 / (dP/dV) from a difference of the table's
-// (fast) pressure lookup at V and at a slightly larger volume.
+// where there is no bridge.
 double FixLiquidBridge::suction_volume(const Contact& c, double pressure,
                                        double* dvolume_dpressure) {
-  const int ti = atom->type[c.i], tj = atom->type[c.j];
-  const double Ri = atom->radius[c.i], Rj = atom->radius[c.j];
-  const double V = contact_->volume_at_pressure(ti, tj, Ri, Rj, pressure, c.gap);
-  if (dvolume_dpressure) {
-    *dvolume_dpressure = 0.0;
-    if (V > 0.0) {
-      const double dV = 1e-6 * V;
-      const double dP = contact_->laplace_pressure(ti, tj, Ri, Rj, V + dV, c.gap) -
-                        contact_->laplace_pressure(ti, tj, Ri, Rj, V, c.gap);
-      if (dP > 0.0) *dvolume_dpressure = dV / dP;  // stable branch: P rises with V
-    }
-  }
-  return V;
+  // the slope from the table's interpolant (capillary/laplace_table.h)
+  return contact_->volume_at_pressure(atom->type[c.i], atom->type[c.j], atom->radius[c.i],
+                                      atom->radius[c.j], pressure, c.gap, dvolume_dpressure);
 }
 
 // Root of sum_i V(P, s_i) = total in x = ln(-P / (gamma/<R>)), the volumes

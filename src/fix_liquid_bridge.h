@@ -151,6 +151,7 @@ class FixLiquidBridge : public Fix {
   double ruptures_ = 0.0, formations_ = 0.0;
   double suction_pressure_ = 0.0;  // M1 Laplace pressure [Pa]
   long suction_evaluations_ = 0;   // M1: passes of the root find (LIQUID_FIX_STATS)
+  int table_nodes_at_init_ = 0;    // Young-Laplace nodes built by init (LIQUID_FIX_STATS)
   // The balance (doc, "Conservation"): liquid given to created grains,
   // liquid of grains that left or were deleted, bridges LIGGGHTS dropped.
   double added_ = 0.0, removed_ = 0.0, lost_bridges_ = 0.0;
@@ -198,6 +199,7 @@ class FixLiquidBridge : public Fix {
   void vector_values(double* values);
   void report_out_of_reach(double volume, double rupture_distance);
   void check_setup_prerequisites();
+  int built_table_nodes() const;
   void initialise_bridges();
   void check_bridges_in_reach();
   void check_film_flow_stability();

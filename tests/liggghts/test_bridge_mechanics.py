@@ -137,6 +137,20 @@ def test_suction_model_gives_one_pressure_and_conserves(nprocs):
         assert abs(r["f_liquid[7]"]) < 1e-12
 
 
+def test_no_young_laplace_table_node_is_built_inside_the_run(monkeypatch):
+    # Bidisperse grains (radii 0.5 and 0.45 mm): init prepares the nodes of
+    # every radius ratio in [rmin, rmax]; a sheared M2 run whose ruptures need
+    # bridge pressures of unlike pairs must find them all built (a node costs
+    # 0.2-0.9 s of Young-Laplace solves). The cache is off: nodes really built.
+    monkeypatch.setenv("LIQUID_FIX_STATS", "1")
+    monkeypatch.setenv("LIQUID_TABLE_CACHE", "off")
+    run = run_deck("wet_shear.in", 1, {"nsteps": 3000, "wall_speed": 1.0, "content": 0.002,
+                                       "thermo_every": 1000})
+    assert run.returncode == 0, run.output[-3000:]
+    assert run.last("f_liquid[5]") > 10, "bridges ruptured (their pressures were looked up)"
+    assert "fix liquid/bridge: 0 Young-Laplace table nodes built during the run" in run.output
+
+
 # --- M1 against independent references (issue 13) ---------------------------
 
 @pytest.mark.parametrize("r2", [0.00085, 0.0007])

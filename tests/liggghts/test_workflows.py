@@ -281,6 +281,26 @@ run 500
     assert after[0]["f_liquid[1]"] == pytest.approx(before[-1]["f_liquid[1]"], rel=1e-14)
 
 
+def test_a_replaced_state_from_an_earlier_step_is_not_adopted(tmp_path):
+    # What the fix left at `unfix` belongs to the simulation of that step:
+    # after `clear` (step 0 again) a LIGGGHTS built from source, which lacks
+    # liggghts-liquid's clear hook, would otherwise hand it to the next deck's
+    # fix (its liquid then counted but gone: balance -1). reset_timestep
+    # stands in for clear here: the state is ignored with a warning, and the
+    # bridges still in the contact history stop the run with an ERROR.
+    stage = """unfix liquid
+reset_timestep 0
+fix liquid all liquid/bridge liquid_content ${content}
+run 100
+"""
+    run = run_stage(stage, 1, tmp_path)
+    removed_at = "removed at step %d" % BASE["nsteps1"]
+    assert "ignores the liquid of a fix liquid/bridge " + removed_at in run.output, run.output[-2000:]
+    assert run.returncode != 0
+    errors = run.error_lines()
+    assert errors and "already holds" in errors[0], run.output[-2000:]
+
+
 # ------------------------------------------------- clear, restart, file
 
 RESTART = """write_restart ${{dumpdir}}/box.restart
