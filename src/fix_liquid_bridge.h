@@ -125,7 +125,7 @@ class FixLiquidBridge : public Fix {
   double formation_volume_ = -1.0; // volume of a newly formed bridge
   double max_bridge_volume_ = -1.0;
   double mu_ = 0.0;                // film-flow conductance [m^3/(Pa s)]
-  int suction_every_ = 1;          // M1: solve for the pressure every N steps
+  int suction_every_ = 10;         // M1: solve for the pressure every N steps
   double insert_film_ = 0.0;       // film of a grain created after the start [m^3]
   double insert_content_ = 0.0;    // or: film / solid volume of such a grain
   std::string file_path_;          // `file PATH N`: the vector every N steps
