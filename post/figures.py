@@ -21,10 +21,15 @@ single read of the run's dumps; fig2b alone reads the one snapshot it shows.
       Cost profile of the continuum fit: rms residual over the rms without transport vs C.
   figures.py c-of-z --csv c_of_z.csv --out c_of_z.png
       C fitted row by row vs height.
+  figures.py rate  --table rate.csv [--mark LABEL=DE ...] --out rate.png
+      Rate dependence: band depletion and the band/outside ratios of bridge liquid and
+      bridge number vs De (log axis), from deborah.py table; M1 and M2 (mu = 0) as
+      horizontal lines, runs at the same mu and speed (seeds) as mean and sd.
 Axes are in mm, volumes in mm^3.
 """
 
 import argparse
+import math
 import sys
 
 import numpy as np
@@ -227,6 +232,106 @@ def trend(args):
     plt.close(fig)
 
 
+# ----------------------------------------------------------- rate ---
+
+#: deborah.py table's kinds: film-flow runs, M2 with mu = 0, M1.
+RATE_KINDS = {0: "film", 1: "m2", 2: "m1"}
+RATE_QUANTITIES = ("depletion", "liquid_ratio", "bridge_ratio")
+
+
+def rate_points(t):
+    """Group deborah.py table rows: runs of one kind at the same mu and speed (seeds) become
+    one point, mean and sd over them (one run: its own error, from the heights or the last
+    window's snapshots). Returns a list of dicts (kind, mu, speed, De, n, q, q_err)."""
+    keys = []
+    for k in range(len(t["kind"])):
+        key = (int(t["kind"][k]), float(t["mu"][k]), float(t["speed"][k]))
+        if key not in keys:
+            keys.append(key)
+    points = []
+    for key in keys:
+        sel = np.array([(int(a), float(b), float(c)) == key for a, b, c in zip(t["kind"], t["mu"], t["speed"])])
+        pt = {"kind": RATE_KINDS.get(key[0], "film"), "mu": key[1], "speed": key[2], "n": int(sel.sum()),
+              "De": float(np.nanmean(t["De"][sel])) if np.isfinite(t["De"][sel]).any() else math.nan}
+        for q in RATE_QUANTITIES:
+            v = t[q][sel]
+            pt[q] = float(np.nanmean(v)) if np.isfinite(v).any() else math.nan
+            pt[q + "_err"] = (float(np.nanstd(v, ddof=1)) if np.isfinite(v).sum() > 1
+                              else float(np.nanmean(t[q + "_err"][sel])) if np.isfinite(t[q + "_err"][sel]).any()
+                              else math.nan)
+        points.append(pt)
+    return points
+
+
+def rate(args):
+    """Band depletion and band/outside ratios vs De, with the two limits as lines."""
+    t = read_csv(args.table)
+    require_columns(t, ["kind", "mu", "speed", "De"] + [q + e for q in RATE_QUANTITIES for e in ("", "_err")],
+                    args.table)
+    points = rate_points(t)
+    film = [p for p in points if p["kind"] == "film" and math.isfinite(p["De"]) and p["De"] > 0]
+    if not film:
+        raise PostError("%s: no run with film flow (mu > 0) and a finite De" % args.table)
+    speeds = sorted({p["speed"] for p in film}, key=lambda v: -sum(q["speed"] == v for q in film))
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.2), constrained_layout=True)
+    de_all = [p["De"] for p in film]
+    lo, hi = min(de_all) / 3, max(de_all) * 3
+    panels = ((axes[0], (("depletion", 100.0, "C3", "band depletion"),), "band depletion [%]"),
+              (axes[1], (("liquid_ratio", 1.0, "C3", "bridge liquid"), ("bridge_ratio", 1.0, "C0", "bridge number")),
+               "band / outside (per volume)"))
+    markers = "osD^v"
+    drawn = {"De": [], "speed": [], "n": []}
+    for q in RATE_QUANTITIES:
+        drawn[q], drawn[q + "_err"] = [], []
+    for p in film:
+        for key in drawn:
+            drawn[key].append(p[key])
+    for ax, series, ylabel in panels:
+        for q, f, color, what in series:
+            for k, v in enumerate(speeds):
+                sel = sorted((p for p in film if p["speed"] == v), key=lambda p: p["De"])
+                ax.errorbar([p["De"] for p in sel], [f * p[q] for p in sel], yerr=[f * p[q + "_err"] for p in sel],
+                            fmt=markers[k % len(markers)] + ("-" if k == 0 else ""), color=color, ms=5, capsize=2,
+                            mfc=color if k == 0 else "white",
+                            label="%s, V = %g m/s" % (what, v) if len(speeds) > 1 else what)
+            for kind, ls, name in (("m2", "--", "M2, mu = 0"), ("m1", ":", "M1")):
+                lim = [p for p in points if p["kind"] == kind and math.isfinite(p[q])]
+                if not lim:
+                    continue
+                m = float(np.mean([p[q] for p in lim]))
+                e = lim[0][q + "_err"] if len(lim) == 1 else float(np.std([p[q] for p in lim], ddof=1))
+                ax.axhline(f * m, color=color, ls=ls, lw=1.2, label="%s: %s" % (name, what))
+                if math.isfinite(e):
+                    ax.axhspan(f * (m - e), f * (m + e), color=color, alpha=0.08, lw=0)
+        for spec in args.mark:
+            if "=" not in spec:
+                raise PostError("--mark %r: expected LABEL=DE" % spec)
+            label, value = spec.rsplit("=", 1)
+            try:
+                de = float(value)
+            except ValueError:
+                raise PostError("--mark %r: %r is not a number" % (spec, value)) from None
+            ax.axvline(de, color="0.4", ls="-.", lw=0.9)
+            ax.annotate(label, (de, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
+                        textcoords="offset points", fontsize=7, rotation=90, va="top", color="0.3")
+            lo, hi = min(lo, de / 3), max(hi, de * 3)
+        if args.de_c is not None:
+            ax.axvline(args.de_c, color="C2", ls=":", lw=1.0)
+            ax.annotate("De_c (continuum)", (args.de_c, 0.0), xycoords=("data", "axes fraction"), xytext=(2, 10),
+                        textcoords="offset points", fontsize=7, rotation=90, va="bottom", color="C2")
+        ax.set_xscale("log")
+        ax.set_xlim(lo, hi)
+        ax.set_xlabel("De = |gamma_dot| tau_eq")
+        ax.set_ylabel(ylabel)
+        ax.legend(fontsize=7)
+    fig.suptitle(args.title or "rate dependence: film flow against shear", fontsize=9)
+    fig.savefig(args.out, dpi=args.dpi)
+    plt.close(fig)
+    if args.csv:
+        write_csv(args.csv, {k: np.array(v, float) for k, v in drawn.items()})
+
+
 # ----------------------------------------------------------- cost, C(z) ---
 
 def cost(args):
@@ -424,8 +529,8 @@ def build_parser():
         description="Figures of the paper's kind (PNG), drawn from the tables of the pipeline: fig3 "
                     "(circular cell, liquid content vs distance from the outer wall, M2 vs M1), fig4 "
                     "(linear cell, Q_b vs x at several z, simulation vs continuum), fig2b (slice with "
-                    "the bridge network), trend, cost, c-of-z.")
-    sub = p.add_subparsers(dest="figure", required=True, metavar="{fig3,fig4,fig2b,trend,cost,c-of-z}")
+                    "the bridge network), trend, cost, c-of-z, rate (depletion vs De).")
+    sub = p.add_subparsers(dest="figure", required=True, metavar="{fig3,fig4,fig2b,trend,cost,c-of-z,rate}")
 
     f3 = sub.add_parser("fig3", formatter_class=fmt,
                         help="liquid content vs distance from the outer wall (circular)")
@@ -494,7 +599,15 @@ def build_parser():
     fz.add_argument("--paper-c-mm2", type=float, default=0.0675, help="mark this C [mm^2]")
     fz.add_argument("--title", help="figure title")
 
-    for sp_ in (f3, f4, f2, ft, fc, fz):
+    fr = sub.add_parser("rate", formatter_class=fmt, help="band depletion and ratios vs De (film flow)")
+    fr.add_argument("--table", required=True, help="CSV of deborah.py table")
+    fr.add_argument("--mark", action="append", default=[], metavar="LABEL=DE",
+                    help="mark a De on the axis (e.g. the paper's cases, deborah.py paper); repeat")
+    fr.add_argument("--de-c", type=float, help="mark the continuum crossover De_c (deborah.py de)")
+    fr.add_argument("--title", help="figure title")
+    fr.add_argument("--csv", help="also write the drawn points (film-flow runs) as CSV")
+
+    for sp_ in (f3, f4, f2, ft, fc, fz, fr):
         sp_.add_argument("--out", required=True, help="output PNG")
         sp_.add_argument("--dpi", type=int, default=150, help="resolution of the PNG")
     return p
@@ -515,6 +628,8 @@ def run(argv=None):
         cost(args)
     elif args.figure == "c-of-z":
         c_of_z_figure(args)
+    elif args.figure == "rate":
+        rate(args)
     else:
         fig2b(args)
     return args

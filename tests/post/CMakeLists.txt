@@ -34,6 +34,9 @@ if(LIQUID_POST_PYTHON)
   if(TARGET liquid-continuum)
     list(APPEND _post_env "LIQUID_CONTINUUM=$<TARGET_FILE:liquid-continuum>")
   endif()
+  if(TARGET liquid-bridge-calc)
+    list(APPEND _post_env "LIQUID_BRIDGE_CALC=$<TARGET_FILE:liquid-bridge-calc>")
+  endif()
   add_test(NAME post_pytest
            COMMAND "${LIQUID_POST_PYTHON}" -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,269 @@
+"""post/deborah.py: tau_eq, |gamma_dot|, De and the inverse, against hand calculations.
+
+A stub calculator with P = -A / sqrt(V) (A = 1e-3 Pa m^1.5) makes |dP/dV| = A / (2 V^1.5)
+known by hand; a synthetic run folder fixes z, V0 and W. The hand numbers (SI):
+  V0 = 1e-11 m^3: |dP/dV| = 1e-3 / (2 x 3.16228e-17) = 1.581139e13 Pa/m^3
+  z = 2 x 300 / 100 = 6; W = (6 + 8) / 2 = 7 mm; V = 0.09 m/s
+  |gamma_dot| = 0.09 / (1.7724539 x 0.007) = 7.253866 1/s
+  mu = 2e-14: tau_eq = 1 / (12 x 2e-14 x 1.581139e13) = 0.2635231 s, De = 1.911562
+  De = 1: mu = 7.253866 / (12 x 1.581139e13) = 3.823123e-14
+  De_c = (z - 1) R^2 / (3 z C) = 5 x (0.9e-3)^2 / (18 x 1e-7) = 2.25
+The real calculator (when built) is compared with the toroidal approximation of
+doc/physics.md section 2, computed here in closed form.
+"""
+
+import json
+import math
+import os
+import stat
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import deborah
+from conftest import REPO, run_script, write_dump
+from postutil import read_csv, write_csv
+
+A = 1e-3
+STUB = """#!%s
+import sys
+rows = [l.split() for l in sys.stdin if l.strip() and not l.startswith('#')]
+print('\\t'.join(rows[0] + ['pressure_laplace']))
+for r in rows[1:]:
+    print('\\t'.join(r + ['%%.17g' %% (-%g / float(r[2]) ** 0.5)]))
+""" % (sys.executable, A)
+
+LIQUID_HEADER = ("# step time total_liquid bridge_liquid film_liquid bridges ruptures formations balance "
+                 "suction_pressure")
+
+
+@pytest.fixture()
+def stub(tmp_path):
+    p = tmp_path / "stub-calc"
+    p.write_text(STUB)
+    p.chmod(p.stat().st_mode | stat.S_IXUSR)
+    return str(p)
+
+
+def make_run(d, mu=2e-14, model="migration", bridges=((1, 2, 1e-11), (1, 3, 2e-12), (1, 4, 1e-11), (2, 3, 1e-12)),
+             depletion=0.3, ratios=(0.7, 0.9)):
+    """A run folder: 100 grains; 280 and 320 bridges over the measured shear (steps 100, 200),
+    each of 1e-11 m^3 on average (a pre-shear row at step 50 with other numbers is not
+    counted); band widths 6 and 8 mm at z >= 3 mm (the others excluded)."""
+    os.makedirs(os.path.join(d, "post"), exist_ok=True)
+    settings = {"deck": "split_bottom_linear", "geometry": "linear", "model": model, "mu": mu, "speed": 0.09,
+                "rmin": 0.0008, "rmax": 0.001, "tension": 0.05, "contact_angle": 0, "dt": 1e-5,
+                "first_shear_step": 100, "fix_id": "liquid", "liquid_file": "liquid.txt",
+                "atoms_dump": "atoms.*.dump", "bridges_dump": "bridges.*.dump"}
+    with open(os.path.join(d, "run.json"), "w") as fh:
+        json.dump(settings, fh)
+    with open(os.path.join(d, "liquid.txt"), "w") as fh:
+        fh.write(LIQUID_HEADER + "\n")
+        for step, n, form in ((50, 200, 0), (100, 280, 80), (200, 320, 120)):
+            fh.write("%d 0 3.2e-9 %.17g 0 %d 0 %d 0 0\n" % (step, n * 1e-11, n, form))
+    ids = np.arange(1, 101)
+    atoms = np.column_stack([ids, np.ones(100), np.zeros(100), np.zeros(100), np.zeros(100), np.full(100, 9e-4)])
+    write_dump(os.path.join(d, "atoms.200.dump"), [(200, ["id", "type", "x", "y", "z", "radius"], atoms)])
+    rows = [[i, j, 0, 0, 0, v, 0, -1, 0] for i, j, v in bridges]
+    write_dump(os.path.join(d, "bridges.200.dump"), [(200, ["c_br[%d]" % k for k in range(1, 10)], rows)],
+               kind="local")
+    write_csv(os.path.join(d, "post", "band.csv"),
+              {"window": np.array([1, 1, 1, 1]), "z": np.array([0.001, 0.005, 0.007, 0.009]),
+               "a_c": np.full(4, 0.025), "a_c_err": np.zeros(4), "width": np.array([0.002, 0.006, 0.008, 0.1]),
+               "width_err": np.zeros(4), "u_low": np.zeros(4), "u_high": np.zeros(4), "amplitude": np.zeros(4),
+               "rms": np.zeros(4), "n_points": np.full(4, 10), "ok": np.array([1, 1, 1, 0])})
+    summary = {"depletion": {"z_min": 0.003, "value": depletion,
+                             "per_height": [[0.005, 1 - depletion - 0.1], [0.007, 1 - depletion + 0.1]]},
+               "continuum": {"C_mm2": 0.1}, "windows": [{"steps": [0, 50]}, {"steps": [100, 200]}]}
+    with open(os.path.join(d, "post", "summary.json"), "w") as fh:
+        json.dump(summary, fh)
+    write_csv(os.path.join(d, "post", "trend.csv"),
+              {"run": np.zeros(3), "step": np.array([50, 100, 200]), "shear": np.array([0.0, 0.1, 0.2]),
+               "liquid_ratio": np.array([1.0, ratios[0] - 0.05, ratios[0] + 0.05]),
+               "bridge_ratio": np.array([1.0, ratios[1] - 0.01, ratios[1] + 0.01])})
+    return d
+
+
+def test_formulas_by_hand():
+    assert deborah.band_rate(0.09, 0.007) == pytest.approx(7.253866, rel=1e-6)
+    assert deborah.tau_eq(2e-14, 6, 1.581139e13) == pytest.approx(0.2635231, rel=1e-6)
+    assert deborah.tau_eq(0.0, 6, 1.581139e13) == math.inf
+    assert deborah.mu_for(1.0, 7.253866, 6, 1.581139e13) == pytest.approx(3.823123e-14, rel=1e-6)
+    assert deborah.crossover_de(6, 0.9e-3, 1e-7) == pytest.approx(2.25, rel=1e-12)
+
+
+def test_de_of_a_run(tmp_path, stub):
+    d = make_run(str(tmp_path / "run"))
+    out = tmp_path / "de.json"
+    p = run_script("deborah.py", "de", d, "--calc", stub, "--json", out)
+    assert p.returncode == 0, p.stderr
+    res = json.loads(out.read_text())
+    net = res["network"]
+    assert net["grains"] == 100 and net["bridges"] == pytest.approx(300)
+    assert net["bridges_per_grain"] == pytest.approx(6.0)
+    assert net["bridge_volume"] == pytest.approx(1e-11, rel=1e-12)
+    assert res["radius"] == pytest.approx(0.9e-3)
+    assert res["slope"] == pytest.approx(1.581139e13, rel=1e-4)  # central difference: 6e-5
+    assert res["band_width"] == pytest.approx(0.007)
+    assert res["rate"] == pytest.approx(7.253866, rel=1e-6)
+    assert res["tau_eq"] == pytest.approx(0.2635231, rel=1e-4)
+    assert res["De"] == pytest.approx(1.911562, rel=1e-4)
+    assert res["De_c"] == pytest.approx(2.25, rel=1e-9)
+    # stability of the dump's bridges (mu > 0: the run's own network): grain 1 has 3 bridges,
+    # grains 2 and 3 two, grain 4 one; the stiffest is (2, 3), V = 1e-12: n = 4,
+    # |dP/dV| = 10^1.5 x 1.581139e13; S = 4 x 31.6228 / 12 = 10.54093
+    st = res["stability"]
+    assert st["S"] == pytest.approx(10.54093, rel=1e-4)
+    assert st["worst_n"] == 4 and st["worst_volume"] == pytest.approx(1e-12)
+    assert res["mu_max"] == pytest.approx(1.0 / (1e-5 * 4 * 31.62278 * 1.581139e13), rel=1e-4)
+    assert res["De_min"] == pytest.approx(7.253866 * 10.54093e-5, rel=1e-4)
+    assert "De = |gamma_dot| tau_eq = 1.91" in p.stdout
+
+
+def test_stability_of_a_run_without_film_flow_uses_the_formation_volume(tmp_path, stub):
+    """mu = 0: bridges drained below the formation volume stay so (nothing refills them); the
+    estimate takes new bridges at V_f = (initial volume) / 20 on the most crowded pair.
+    Initial volume: step 50 row, 2e-9 / (200 - 0 + 0) = 1e-11 -> V_f = 5e-13; n_max = 5;
+    S = 5 x (1e-11 / 5e-13)^1.5 / 12 = 5 x 89.4427 / 12 = 37.26780."""
+    d = make_run(str(tmp_path / "run"), mu=0.0)
+    p = run_script("deborah.py", "de", d, "--calc", stub, "--mu", "1e-14", "--json", tmp_path / "de.json")
+    assert p.returncode == 0, p.stderr
+    st = json.loads((tmp_path / "de.json").read_text())["stability"]
+    assert st["formation_volume"] == pytest.approx(5e-13)
+    assert st["S"] == pytest.approx(37.26780, rel=1e-4)
+    assert st["S_dump"] == pytest.approx(10.54093, rel=1e-4)
+
+
+def test_mu_for_target_de_round_trip(tmp_path, stub):
+    d = make_run(str(tmp_path / "run"))
+    p = run_script("deborah.py", "mu", d, "--calc", stub, "--de", "1,1e-4", "--plain")
+    assert p.returncode == 0, p.stderr
+    rows = [[float(x) for x in line.split()] for line in p.stdout.split("\n") if line.strip()]
+    assert rows[0][0] == 1 and rows[0][1] == pytest.approx(3.823123e-14, rel=1e-4)
+    assert rows[0][2] == 0.25  # far below the stable mu: the deck's dt_frac
+    # De = 1e-4: mu = 3.823e-10 > 0.5 mu_max = 2.5e-11: dt_frac 0.25 x 2.5e-11 / 3.823e-10
+    assert rows[1][1] == pytest.approx(3.823123e-10, rel=1e-4)
+    assert rows[1][2] == pytest.approx(0.25 * 0.5 * 5.0e-11 / 3.823123e-10, rel=1e-3)
+    # and back: the run at that mu has De = 1
+    q = run_script("deborah.py", "de", d, "--calc", stub, "--mu", repr(rows[0][1]), "--json", tmp_path / "x.json")
+    assert q.returncode == 0, q.stderr
+    assert json.loads((tmp_path / "x.json").read_text())["De"] == pytest.approx(1.0, rel=1e-5)
+
+
+def test_options_without_a_run(stub):
+    """--bridges-per-grain, --bridge-volume, --band-width-mm and the radii instead of a run."""
+    p = run_script("deborah.py", "mu", "--calc", stub, "--de", "1", "--plain", "--speed", "0.09",
+                   "--band-width-mm", "7", "--bridges-per-grain", "6", "--bridge-volume", "1e-11",
+                   "--rmin-mm", "0.8", "--rmax-mm", "1.0")
+    assert p.returncode == 0, p.stderr
+    assert float(p.stdout.split()[1]) == pytest.approx(3.823123e-14, rel=1e-4)
+    q = run_script("deborah.py", "mu", "--calc", stub, "--de", "1", "--speed", "0.09", "--rmin-mm", "0.8",
+                   "--rmax-mm", "1.0")
+    assert q.returncode == 1 and "bridges-per-grain" in q.stderr
+
+
+def test_paper_cases():
+    """Omega R_s = 2 pi / 600 x 0.15 = 1.570796e-3 m/s; W = 6 mm: |gamma_dot| =
+    1.570796e-3 / (1.7724539 x 0.006) = 0.1477045 1/s; water 300 s: De = 44.3113, glue
+    25 200 s: 3722.15; reading (b), factor 5 x (0.85e-3)^2 / (18 x 36e-6) = 5.574846e-3:
+    0.247029 and 20.7504."""
+    out = subprocess.run([sys.executable, os.path.join(REPO, "post", "deborah.py"), "paper", "--json", "/dev/stdout"],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout[out.stdout.index("{"):])
+    assert data["rate"] == pytest.approx(0.1477045, rel=1e-6)
+    assert data["cases"]["water"]["De_grain"] == pytest.approx(44.3113, rel=1e-5)
+    assert data["cases"]["UV glue"]["De_grain"] == pytest.approx(3722.15, rel=1e-5)
+    assert data["cases"]["water"]["De_band"] == pytest.approx(0.247029, rel=1e-5)
+    assert data["cases"]["UV glue"]["De_band"] == pytest.approx(20.7504, rel=1e-5)
+
+
+def toroidal(b, radius, gamma):
+    """Volume and Laplace pressure of the toroidal bridge between equal spheres at contact,
+    theta = 0 (doc/physics.md section 2)."""
+    r1 = radius * (1 - math.cos(b)) / math.cos(b)
+    r2 = radius * math.sin(b) - r1 * (1 - math.sin(b))
+    a = b
+    v = 2 * math.pi * (((r1 + r2) ** 2 + r1 ** 2) * r1 * math.cos(a)
+                       - (r1 + r2) * r1 ** 2 * ((math.pi / 2 - a) + math.sin(a) * math.cos(a))
+                       - r1 ** 3 * math.cos(a) ** 3 / 3) - 2 * math.pi / 3 * radius ** 3 * (1 - math.cos(b)) ** 2 * (2 + math.cos(b))
+    return v, gamma * (1 / r2 - 1 / r1)
+
+
+def test_real_calculator_against_the_toroidal_bridge():
+    """The Young-Laplace slope at the decks' bridge volumes within 5 % of the toroidal one
+    (measured: 2.3 % at 1e-11 m^3, 0.6 % at 1e-13 m^3)."""
+    calc = os.environ.get("LIQUID_BRIDGE_CALC") or deborah.default_calculator()
+    if not os.path.isfile(calc):
+        pytest.skip("no liquid-bridge-calc (CTest sets LIQUID_BRIDGE_CALC)")
+    radius, gamma = 0.83e-3, 0.05
+    for v0 in (1e-11, 1e-13):
+        lo, hi = 1e-3, 1.0
+        for _ in range(200):  # bisection for the filling angle of V0
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if toroidal(mid, radius, gamma)[0] < v0 else (lo, mid)
+        b, h = 0.5 * (lo + hi), 1e-6
+        (v1, p1), (v2, p2) = toroidal(b - h, radius, gamma), toroidal(b + h, radius, gamma)
+        slope, pressure = deborah.pressure_slope(calc, radius, radius, v0, 0.0, 0.0, gamma)
+        assert slope[0] == pytest.approx((p2 - p1) / (v2 - v1), rel=0.05)
+        assert pressure[0] == pytest.approx(toroidal(b, radius, gamma)[1], rel=0.06)
+
+
+def synthetic_sweep(tmp_path):
+    """Film-flow runs at three De (two seeds at one), M2 with mu = 0, M1 and one point at
+    half the speed."""
+    runs = []
+    for name, mu, dep, ratio in (("de_a", 2e-14, 0.30, 0.70), ("de_b", 2e-13, 0.10, 0.85),
+                                 ("de_b2", 2e-13, 0.14, 0.83), ("de_c", 2e-15, 0.42, 0.60)):
+        runs.append(make_run(str(tmp_path / name), mu=mu, depletion=dep, ratios=(ratio, 0.9)))
+    runs.append(make_run(str(tmp_path / "m2"), mu=0.0, depletion=0.45, ratios=(0.55, 0.9)))
+    runs.append(make_run(str(tmp_path / "m1"), mu=0.0, model="suction", depletion=0.05, ratios=(0.92, 0.9)))
+    slow = make_run(str(tmp_path / "slow"), mu=1e-14, depletion=0.31, ratios=(0.71, 0.9))
+    with open(os.path.join(slow, "run.json")) as fh:
+        s = json.load(fh)
+    s["speed"] = 0.045
+    with open(os.path.join(slow, "run.json"), "w") as fh:
+        json.dump(s, fh)
+    runs.append(slow)
+    return runs
+
+
+def test_table_of_a_sweep(tmp_path, stub):
+    runs = synthetic_sweep(tmp_path)
+    csv = tmp_path / "rate.csv"
+    p = run_script("deborah.py", "table", *runs, "--calc", stub, "--csv", csv)
+    assert p.returncode == 0, p.stderr
+    t = read_csv(str(csv))
+    assert list(t["kind"]) == [0, 0, 0, 0, 1, 2, 0]
+    assert np.isnan(t["De"][4]) and np.isnan(t["De"][5])
+    # De scales as 1 / mu; half the speed at half the mu: the same De
+    assert t["De"][0] == pytest.approx(1.911562, rel=1e-4)
+    assert t["De"][1] == pytest.approx(0.1911562, rel=1e-4)
+    assert t["De"][6] == pytest.approx(t["De"][0], rel=1e-9)
+    # errors: depletion over the heights (0.1 apart: sd 0.1414, / sqrt 2), ratios over the
+    # last window's two snapshots (0.1 apart: sd 0.07071)
+    assert t["depletion_err"][0] == pytest.approx(0.1, rel=1e-9)
+    assert t["liquid_ratio"][0] == pytest.approx(0.70) and t["liquid_ratio_err"][0] == pytest.approx(0.0707107)
+    assert t["bridge_ratio_err"][0] == pytest.approx(0.0141421, rel=1e-5)
+
+
+def test_rate_figure_draws_from_a_synthetic_sweep(tmp_path, stub):
+    runs = synthetic_sweep(tmp_path)
+    csv = tmp_path / "rate.csv"
+    assert run_script("deborah.py", "table", *runs, "--calc", stub, "--csv", csv).returncode == 0
+    out, drawn = tmp_path / "rate.png", tmp_path / "drawn.csv"
+    p = run_script("figures.py", "rate", "--table", csv, "--mark", "water=44.3", "--mark", "UV glue=3722",
+                   "--de-c", "2.25", "--out", out, "--csv", drawn)
+    assert p.returncode == 0, p.stderr
+    assert out.stat().st_size > 10000
+    d = read_csv(str(drawn))
+    # four film-flow points: the two seeds at mu = 2e-13 are one (mean, sd), the slow run its own
+    assert len(d["De"]) == 4
+    k = int(np.argmin(np.abs(d["De"] - 0.1911562)))
+    assert d["n"][k] == 2
+    assert d["depletion"][k] == pytest.approx(0.12) and d["depletion_err"][k] == pytest.approx(0.0282843, rel=1e-5)
+    assert sorted(set(d["speed"])) == [0.045, 0.09]
+    bad = run_script("figures.py", "rate", "--table", csv, "--mark", "water", "--out", out)
+    assert bad.returncode == 1 and "LABEL=DE" in bad.stderr
