@@ -306,8 +306,9 @@ def analyse(args, run_dir=None, need_mu=True):
         res["De_min"] = res["rate"] * res["tau_eq_min"]
     c = args.c_mm2 * 1e-6 if args.c_mm2 is not None else None
     summary = read_summary(run_dir) if run_dir else None
-    if c is None and summary and summary.get("continuum") and summary["continuum"].get("C_mm2"):
-        c = summary["continuum"]["C_mm2"] * 1e-6
+    cont = (summary or {}).get("continuum") or {}
+    if c is None and cont.get("C_mm2") and not cont.get("fit_at_range_edge"):
+        c = cont["C_mm2"] * 1e-6
     if c:
         res["C"] = c
         res["De_c"] = crossover_de(z, res["radius"], c)
@@ -439,6 +440,13 @@ KINDS = {"film": 0, "m2": 1, "m1": 2}
 
 def cmd_table(args):
     args.no_stability = True  # De only; the stability of each run is `de`'s business
+    if args.reference and args.band_width_mm is None:
+        # one band for every run: with capillary_force off the grains move alike whatever mu
+        w, _ = band_width_of_run(args.reference, read_run_settings(args.reference))
+        if w is None:
+            raise PostError("%s: no post/band.csv (post-process the reference run first)" % args.reference)
+        args.band_width_mm = w * 1e3
+        print("band width W = %.4g mm from the reference %s, for every run" % (args.band_width_mm, args.reference))
     cols = {k: [] for k in ("kind", "mu", "speed", "De", "tau_eq", "depletion", "depletion_err", "liquid_ratio",
                             "liquid_ratio_err", "bridge_ratio", "bridge_ratio_err")}
     names = []
@@ -525,6 +533,8 @@ def main(argv=None):
                        formatter_class=HelpFormatter)
     q.add_argument("runs", nargs="+", help="run folders (run.json, post/summary.json, post/trend.csv)")
     q.add_argument("--csv", required=True, help="output table")
+    q.add_argument("--reference", help="run folder whose band width W is used for every run (the M2, mu = 0 "
+                                       "run: W then does not scatter with each run's fit; default: each run's own)")
     q.set_defaults(func=cmd_table, mu=None)
     add_settings_options(q)
     args = p.parse_args(argv)

@@ -19,17 +19,24 @@
 #                                             5 mm filling, ~3 200 grains), M2 and M1 side
 #                                             by side on one rank each, TURNS turns (3) at
 #                                             10 s per turn; then the pipeline on both, fig3
+#   tools/paper_runs.sh rate OUT [DISP]       rate dependence (issue 9): the linear cell at the fast
+#                                             setting, DISP m (2) each: M2 with mu = 0 (the reference:
+#                                             packing, bridge network, band), M1, film-flow runs at
+#                                             De = $RATE_DE (mu and dt_frac from post/deborah.py mu on the
+#                                             reference), one at half the wall speed at De = $RATE_CHECK_DE;
+#                                             all from the reference's packing; then rate.csv, rate.png
 #   tools/paper_runs.sh post-linear OUT       post-processing only (also of an unfinished run:
 #   tools/paper_runs.sh post-circular OUT     every dump written so far is used)
 #
 # Environment: NP_LINEAR (2) ranks for the linear runs; RUN_TIME_LIMIT (e.g. 55m,
 # empty: none) stops the circular runs after that time (timeout), keeping their
-# dumps; YOUNGS (stiffness sweep); a run folder that already has a final restart
-# is not run again (delete it to rerun).
+# dumps; YOUNGS (stiffness sweep); RATE_DE (0.03 0.1 0.3 1 3 10 30 100) and
+# RATE_CHECK_DE (1), RATE_CHECK_SPEED (0.045 m/s) for the rate sweep; a run folder that
+# already has a final restart is not run again (delete it to rerun).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
-usage() { sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,35p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [ $# -ge 2 ] || usage
 WHAT="$1"; OUT="$2"
 mkdir -p "$OUT"
@@ -92,8 +99,55 @@ post_circular() {
     --shear-label "shear [turns]" --out "$OUT/trend.png"
 }
 
+# The rate sweep (doc/split_bottom_cells.md, "The rate sweep"). With capillary_force off
+# the grains move the same whatever mu: every run starts from the reference's packing, so
+# that the runs differ in the liquid's transport only. De is planned on the reference's
+# bridge network and band; the mu of each De and the dt_frac the fix's film-flow
+# stability check needs come from post/deborah.py mu.
+run_rate() {  # disp
+  local disp="$1" ref="$OUT/m2_mu0" dirs=() de mu frac d
+  mkdir -p "$ref" "$OUT/m1"
+  run_linear "$ref" "$disp"
+  post_linear_dir "$ref"
+  local from=(-var from packing -var packing "$ref/packed.restart")
+  run_linear "$OUT/m1" "$disp" -var model suction "${from[@]}"
+  post_linear_dir "$OUT/m1"
+  "$PY" "$REPO_ROOT/post/deborah.py" mu "$ref" --de "${RATE_DE// /,}" --calc "$BUILD_DIR/liquid-bridge-calc" \
+    | tee "$OUT/plan.txt"
+  while read -r de mu frac; do
+    d="$OUT/de_$de"; mkdir -p "$d"
+    run_linear "$d" "$disp" "${from[@]}" -var mu "$mu" -var dt_frac "$frac"
+    post_linear_dir "$d"
+    dirs+=("$d")
+  done < <("$PY" "$REPO_ROOT/post/deborah.py" mu "$ref" --de "${RATE_DE// /,}" --plain \
+             --calc "$BUILD_DIR/liquid-bridge-calc")
+  # the same De at another wall speed (mu scaled with |gamma_dot|, the reference's band width)
+  read -r de mu frac < <("$PY" "$REPO_ROOT/post/deborah.py" mu "$ref" --de "$RATE_CHECK_DE" --plain \
+                           --speed "$RATE_CHECK_SPEED" --calc "$BUILD_DIR/liquid-bridge-calc")
+  d="$OUT/check_de_${de}_v$RATE_CHECK_SPEED"; mkdir -p "$d"
+  local saved=("${LINEAR_VARS[@]}")
+  LINEAR_VARS=(-var pressure 900 -var speed "$RATE_CHECK_SPEED" -var nthermo 400 -var nrestart 40)
+  run_linear "$d" "$disp" "${from[@]}" -var mu "$mu" -var dt_frac "$frac"
+  LINEAR_VARS=("${saved[@]}")
+  post_linear_dir "$d"
+  dirs+=("$d")
+  "$PY" "$REPO_ROOT/post/deborah.py" table "$ref" "$OUT/m1" "${dirs[@]}" --reference "$ref" \
+    --csv "$OUT/rate.csv" --calc "$BUILD_DIR/liquid-bridge-calc" | tee "$OUT/rate.txt"
+  "$PY" "$REPO_ROOT/post/deborah.py" de "$ref" --mu 1 --json "$OUT/reference.json" \
+    --calc "$BUILD_DIR/liquid-bridge-calc" > /dev/null
+  "$PY" "$REPO_ROOT/post/deborah.py" paper --json "$OUT/paper.json" | tee -a "$OUT/rate.txt"
+  local marks
+  mapfile -t marks < <("$PY" -c 'import json, sys
+p = json.load(open(sys.argv[1])); r = json.load(open(sys.argv[2]))
+for name, c in p["cases"].items():
+    print("--mark=%s (a)=%g" % (name, c["De_grain"])); print("--mark=%s (b)=%g" % (name, c["De_band"]))
+if r.get("De_c"): print("--de-c=%g" % r["De_c"])' "$OUT/paper.json" "$OUT/reference.json")
+  "$PY" "$REPO_ROOT/post/figures.py" rate --table "$OUT/rate.csv" "${marks[@]}" --out "$OUT/rate.png" \
+    --csv "$OUT/rate_drawn.csv"
+}
+
 case "$WHAT" in
-  linear|linear-seeds|stiffness|circular) prepare_build ;;
+  linear|linear-seeds|stiffness|circular|rate) prepare_build ;;
   post-linear|post-circular) ;;
   *) usage ;;
 esac
@@ -135,6 +189,10 @@ case "$WHAT" in
     done
     wait
     post_circular ;;
+  rate)
+    RATE_DE="${RATE_DE:-0.03 0.1 0.3 1 3 10 30 100}"
+    RATE_CHECK_DE="${RATE_CHECK_DE:-1}"; RATE_CHECK_SPEED="${RATE_CHECK_SPEED:-0.045}"
+    run_rate "${3:-2}" ;;
   post-linear) post_linear_dir "$OUT/linear_m2" ;;
   post-circular) post_circular ;;
 esac
