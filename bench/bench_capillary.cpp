@@ -68,84 +68,70 @@ const std::vector<Contact>& laplace_contacts() {
   return list;
 }
 
+// The timed loop of every per-contact benchmark: `call` on the inputs in turn.
+template <typename Input, typename Call>
+void time_over(benchmark::State& state, const std::vector<Input>& inputs, Call&& call) {
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(call(inputs[i++ & (kContacts - 1)]));
+}
+
+const capillary::LaplaceTable& bench_table() {
+  return capillary::LaplaceTable::for_contact_angle(capillary::degrees_to_radians(kThetaDeg));
+}
+
 // Baseline for ratios on a noisy shared machine: one exp and one log on the
 // same inputs (the Willett fit needs two of each).
 void BM_BaselineExpLog(benchmark::State& state) {
-  const auto& cs = contacts();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Contact& c = cs[i++ & (kContacts - 1)];
-    benchmark::DoNotOptimize(std::exp(c.separation * 1e3) + std::log(c.volume));
-  }
+  time_over(state, contacts(), [&](const Contact& c) {
+    return std::exp(c.separation * 1e3) + std::log(c.volume);
+  });
 }
 BENCHMARK(BM_BaselineExpLog);
 
 void BM_WillettForce(benchmark::State& state) {
-  const auto& cs = contacts();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Contact& c = cs[i++ & (kContacts - 1)];
-    benchmark::DoNotOptimize(capillary::willett_force(c.params, c.volume, c.separation));
-  }
+  time_over(state, contacts(), [&](const Contact& c) {
+    return capillary::willett_force(c.params, c.volume, c.separation);
+  });
 }
 BENCHMARK(BM_WillettForce);
 
 // The per-material-pair fit object, built once (what the LIGGGHTS model can do).
 void BM_WillettFitForce(benchmark::State& state) {
-  const auto& cs = contacts();
   const capillary::WillettFit fit(capillary::degrees_to_radians(kThetaDeg));
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Contact& c = cs[i++ & (kContacts - 1)];
-    const double R = capillary::effective_radius(c.params.R1, c.params.R2);
-    benchmark::DoNotOptimize(fit.force(R, c.params.gamma, c.volume, c.separation));
-  }
+  time_over(state, contacts(), [&](const Contact& c) {
+    return fit.force(capillary::effective_radius(c.params.R1, c.params.R2), c.params.gamma, c.volume,
+                     c.separation);
+  });
 }
 BENCHMARK(BM_WillettFitForce);
 
 void BM_WillettSimpleForce(benchmark::State& state) {
-  const auto& cs = contacts();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Contact& c = cs[i++ & (kContacts - 1)];
-    benchmark::DoNotOptimize(
-        capillary::willett_simple_force(c.params, c.volume, c.separation));
-  }
+  time_over(state, contacts(), [&](const Contact& c) {
+    return capillary::willett_simple_force(c.params, c.volume, c.separation);
+  });
 }
 BENCHMARK(BM_WillettSimpleForce);
 
 void BM_LianRuptureDistance(benchmark::State& state) {
-  const auto& cs = contacts();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Contact& c = cs[i++ & (kContacts - 1)];
-    benchmark::DoNotOptimize(capillary::rupture_distance(capillary::RuptureLaw::Lian,
-                                                         c.params, c.volume));
-  }
+  time_over(state, contacts(), [&](const Contact& c) {
+    return capillary::rupture_distance(capillary::RuptureLaw::Lian, c.params, c.volume);
+  });
 }
 BENCHMARK(BM_LianRuptureDistance);
 
 void BM_LaplaceTablePressure(benchmark::State& state) {
-  const auto& cs = laplace_contacts();
-  const auto& table =
-      capillary::LaplaceTable::for_contact_angle(capillary::degrees_to_radians(kThetaDeg));
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Contact& c = cs[i++ & (kContacts - 1)];
-    benchmark::DoNotOptimize(table.pressure(c.params, c.volume, c.separation));
-  }
+  const auto& table = bench_table();
+  time_over(state, laplace_contacts(), [&](const Contact& c) {
+    return table.pressure(c.params, c.volume, c.separation);
+  });
 }
 BENCHMARK(BM_LaplaceTablePressure);
 
 void BM_LaplaceTableForce(benchmark::State& state) {
-  const auto& cs = laplace_contacts();
-  const auto& table =
-      capillary::LaplaceTable::for_contact_angle(capillary::degrees_to_radians(kThetaDeg));
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Contact& c = cs[i++ & (kContacts - 1)];
-    benchmark::DoNotOptimize(table.force(c.params, c.volume, c.separation));
-  }
+  const auto& table = bench_table();
+  time_over(state, laplace_contacts(), [&](const Contact& c) {
+    return table.force(c.params, c.volume, c.separation);
+  });
 }
 BENCHMARK(BM_LaplaceTableForce);
 
@@ -158,8 +144,7 @@ struct PressureTarget {
 };
 const std::vector<PressureTarget>& pressure_targets() {
   static const std::vector<PressureTarget> list = [] {
-    const auto& table =
-        capillary::LaplaceTable::for_contact_angle(capillary::degrees_to_radians(kThetaDeg));
+    const auto& table = bench_table();
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> jitter(-0.01, 0.01);
     std::vector<PressureTarget> out;
@@ -172,16 +157,13 @@ const std::vector<PressureTarget>& pressure_targets() {
 }
 
 void BM_LaplaceTableVolume(benchmark::State& state) {
-  const auto& ts = pressure_targets();
-  const auto& table =
-      capillary::LaplaceTable::for_contact_angle(capillary::degrees_to_radians(kThetaDeg));
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const PressureTarget& c = ts[i++ & (kContacts - 1)];
+  const auto& table = bench_table();
+  time_over(state, pressure_targets(), [&](const PressureTarget& c) {
     double dVdP = 0.0;
-    benchmark::DoNotOptimize(table.volume(c.params, c.pressure, c.separation, &dVdP));
+    const double V = table.volume(c.params, c.pressure, c.separation, &dVdP);
     benchmark::DoNotOptimize(dVdP);
-  }
+    return V;
+  });
 }
 BENCHMARK(BM_LaplaceTableVolume);
 
@@ -189,14 +171,10 @@ BENCHMARK(BM_LaplaceTableVolume);
 // lookups, tests/capillary/scanned_volume.h): the "before" of
 // bench/TABLE_LEVERS.md, measured in the same invocation.
 void BM_LaplaceTableVolumeScan(benchmark::State& state) {
-  const auto& ts = pressure_targets();
-  const auto& table =
-      capillary::LaplaceTable::for_contact_angle(capillary::degrees_to_radians(kThetaDeg));
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const PressureTarget& c = ts[i++ & (kContacts - 1)];
-    benchmark::DoNotOptimize(capillary::scanned_volume(table, c.params, c.pressure, c.separation));
-  }
+  const auto& table = bench_table();
+  time_over(state, pressure_targets(), [&](const PressureTarget& c) {
+    return capillary::scanned_volume(table, c.params, c.pressure, c.separation);
+  });
 }
 BENCHMARK(BM_LaplaceTableVolumeScan);
 
@@ -222,15 +200,12 @@ double previous_contact_force(const liquid::LiquidBridgeContact& contact, const 
 
 template <capillary::ForceLaw law, bool previous>
 void BM_ContactForce(benchmark::State& state) {
-  const auto& cs = law == capillary::ForceLaw::Laplace ? laplace_contacts() : contacts();
   const liquid::LiquidBridgeContact contact = make_contact(law);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Contact& c = cs[i++ & (kContacts - 1)];
-    benchmark::DoNotOptimize(
-        previous ? previous_contact_force(contact, c)
-                 : contact.force(1, 1, c.params.R1, c.params.R2, c.volume, c.separation));
-  }
+  time_over(state, law == capillary::ForceLaw::Laplace ? laplace_contacts() : contacts(),
+            [&](const Contact& c) {
+              return previous ? previous_contact_force(contact, c)
+                              : contact.force(1, 1, c.params.R1, c.params.R2, c.volume, c.separation);
+            });
 }
 BENCHMARK(BM_ContactForce<capillary::ForceLaw::Willett, true>)->Name("BM_ContactForceWillettBefore");
 BENCHMARK(BM_ContactForce<capillary::ForceLaw::Willett, false>)->Name("BM_ContactForceWillett");
