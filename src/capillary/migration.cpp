@@ -25,57 +25,6 @@ FormationDraw formation_draw(double formation_volume, double new_bridges, double
   return {(film + draw * bridge_sum) / new_bridges, draw};
 }
 
-BracketResult bracket_suction(const std::function<double(double)>& f, double x0, double x_min,
-                              double x_max, double total, SuctionBracket& b) {
-  b.lo = b.hi = x0;
-  b.f_lo = b.f_hi = f(x0);
-  double step = 0.05;
-  if (b.f_hi > 0.0) {  // too much liquid held: more suction
-    while (b.f_hi > 0.0) {
-      if (b.hi >= x_max) return BracketResult::NoBridge;
-      b.lo = b.hi;
-      b.f_lo = b.f_hi;
-      b.hi = std::min(b.hi + step, x_max);
-      b.f_hi = f(b.hi);
-      step *= 2.0;
-    }
-    return BracketResult::Found;
-  }
-  while (b.f_lo <= 0.0) {  // too little: less suction
-    if (b.lo <= x_min) return BracketResult::HoldsLess;
-    b.hi = b.lo;
-    b.f_hi = b.f_lo;
-    b.lo = std::max(b.lo - step, x_min);
-    b.f_lo = f(b.lo);
-    step *= 2.0;
-    if (b.f_lo <= -total)  // past the table's volume range: no bridge at all there
-      return b.f_hi > -total ? BracketResult::HoldsLess : BracketResult::NoBridge;
-  }
-  return BracketResult::Found;
-}
-
-double illinois_root(const std::function<double(double)>& f, SuctionBracket b,
-                     double tolerance) {
-  int side = 0;
-  for (int it = 0; it < 100 && b.hi - b.lo > tolerance; ++it) {
-    double mid = (b.lo * b.f_hi - b.hi * b.f_lo) / (b.f_hi - b.f_lo);
-    if (!(mid > b.lo && mid < b.hi)) mid = 0.5 * (b.lo + b.hi);
-    const double f_mid = f(mid);
-    if (f_mid > 0.0) {
-      b.lo = mid;
-      b.f_lo = f_mid;
-      if (side == -1) b.f_hi *= 0.5;
-      side = -1;
-    } else {
-      b.hi = mid;
-      b.f_hi = f_mid;
-      if (side == 1) b.f_lo *= 0.5;
-      side = 1;
-    }
-  }
-  return b.hi;
-}
-
 double newton_root(const std::function<ValueAndSlope(double)>& f, SuctionBracket b,
                    double tolerance, int* evaluations) {
   // Start at the end nearer the root (in f), where the slope is needed.
@@ -131,7 +80,7 @@ BracketResult solve_suction_root(const std::function<ValueAndSlope(double)>& f, 
   double x = x0;
   ValueAndSlope v = f(x);
   SuctionBracket b{x, v.f, x, v.f};
-  double cap = 0.05;  // the walk of bracket_suction, as the longest step
+  double cap = 0.05;  // the longest step: 0.05, doubling
   const bool up = v.f > 0.0;  // too much liquid held: more suction
   for (;;) {
     if (up ? v.f <= 0.0 : v.f > 0.0) break;  // the sign changed: bracketed

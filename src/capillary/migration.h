@@ -74,15 +74,6 @@ enum class BracketResult {
   NoBridge    ///< no bridge can hold liquid (at x_max, or below the table)
 };
 
-/// Walks from x0 in doubling steps (first 0.05) until f changes sign.
-BracketResult bracket_suction(const std::function<double(double)>& f, double x0, double x_min,
-                              double x_max, double total, SuctionBracket& b);
-
-/// Illinois false position inside b down to a width of `tolerance`;
-/// returns the end where f <= 0.
-double illinois_root(const std::function<double(double)>& f, SuctionBracket b,
-                     double tolerance);
-
 /// f and its derivative df/dx at x.
 struct ValueAndSlope {
   double f, df;
@@ -103,10 +94,9 @@ double newton_root_from(const std::function<ValueAndSlope(double)>& f, SuctionBr
                         int* evaluations = nullptr);
 
 /// M1's whole root find from the last root x0: walks towards the root by
-/// Newton steps (at most the doubling steps of bracket_suction; one shorter
-/// than half the tolerance goes that far, across the root) until f changes
-/// sign, then newton_root_from. The same
-/// outcomes as bracket_suction: Found (root set), HoldsLess (root = the
+/// Newton steps (at most steps doubling from 0.05; one shorter than half the
+/// tolerance goes that far, across the root) until f changes sign, then
+/// newton_root_from. Outcomes: Found (root set), HoldsLess (root = the
 /// smallest suction tried where f <= 0, or below which no bridge exists),
 /// NoBridge (root not set).
 BracketResult solve_suction_root(const std::function<ValueAndSlope(double)>& f, double x0,

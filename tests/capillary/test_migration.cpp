@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "capillary/migration.h"
+#include "suction_oracle.h"
 
 namespace capillary {
 namespace {
