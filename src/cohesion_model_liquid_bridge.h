@@ -21,12 +21,14 @@ COHESION_MODEL(COHESION_LIQUID_BRIDGE,liquid/bridge,42)
 #include "contact_models.h"
 #include "global_properties.h"
 #include "modify.h"
+#include "update.h"
 
 #include "capillary/capillary_force.h"
 #include "capillary/rupture.h"
 #include "choice_setting.h"
 #include "fix_liquid_bridge.h"
 #include "liquid_bridge_contact.h"
+#include "step_contacts.h"
 
 namespace liquid {
 struct CapillaryForceChoices {
@@ -78,13 +80,16 @@ class CohesionModel<COHESION_LIQUID_BRIDGE> : public CohesionModelBase {
     contact_.set_laws(static_cast<capillary::ForceLaw>(force_law_index_),
                       static_cast<capillary::RuptureLaw>(rupture_law_index_));
     contact_.set_materials(lmp, surface_tension_, contact_angle_, registry.max_type());
-    liquid::connect_fix_liquid_bridge(lmp, contact_, volume_offset_);
+    liquid::connect_fix_liquid_bridge(lmp, contact_, volume_offset_, &step_contacts_);
   }
 
   void surfacesIntersect(SurfacesIntersectData& sidata, ForceData& i_forces, ForceData& j_forces) {
     // Overlapping grains: the bridge acts with its contact value (s = 0).
     if (is_wall_model_ || !sidata.contact_history) return;
-    const double volume = sidata.contact_history[volume_offset_];
+    double* const volume_slot = sidata.contact_history + volume_offset_;
+    step_contacts_.record(sidata.i, sidata.j, volume_slot, sidata.delta, sidata.rsq,
+                          sidata.radsum);
+    const double volume = *volume_slot;
     if (volume <= 0.0) return;
     if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_COHESION_MODEL;
     const double F = contact_.force(sidata.itype, sidata.jtype, sidata.radi, sidata.radj,
@@ -96,7 +101,8 @@ class CohesionModel<COHESION_LIQUID_BRIDGE> : public CohesionModelBase {
 
   void surfacesClose(SurfacesCloseData& scdata, ForceData& i_forces, ForceData& j_forces) {
     if (is_wall_model_ || !scdata.contact_history) return;
-    const double volume = scdata.contact_history[volume_offset_];
+    double* const volume_slot = scdata.contact_history + volume_offset_;
+    const double volume = *volume_slot;
     if (volume <= 0.0) {
       // No bridge: let LIGGGHTS drop the contact history when it can.
       if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
@@ -105,6 +111,8 @@ class CohesionModel<COHESION_LIQUID_BRIDGE> : public CohesionModelBase {
     // A live bridge keeps the contact (and its liquid) in the history even
     // while separated; fix liquid/bridge ruptures it past s_c.
     if (scdata.contact_flags) *scdata.contact_flags |= CONTACT_COHESION_MODEL;
+    step_contacts_.record(scdata.i, scdata.j, volume_slot, scdata.delta, scdata.rsq,
+                          scdata.radsum);
     const double r = std::sqrt(scdata.rsq);
     const double F = contact_.force(scdata.itype, scdata.jtype, scdata.radi, scdata.radj,
                                     volume, r - scdata.radsum);
@@ -114,7 +122,11 @@ class CohesionModel<COHESION_LIQUID_BRIDGE> : public CohesionModelBase {
     scdata.has_force_update = true;
   }
 
-  void beginPass(SurfacesIntersectData&, ForceData&, ForceData&) {}
+  // Each pass of the pair loop refills the step's contact list that fix
+  // liquid/bridge walks after the forces (step_contacts.h).
+  void beginPass(SurfacesIntersectData&, ForceData&, ForceData&) {
+    if (!is_wall_model_) step_contacts_.begin_pair_pass(update->ntimestep, atom->mask, atom->nlocal);
+  }
   void endPass(SurfacesIntersectData&, ForceData&, ForceData&) {}
 
  private:
@@ -135,6 +147,7 @@ class CohesionModel<COHESION_LIQUID_BRIDGE> : public CohesionModelBase {
   double surface_tension_ = 0.0;
   double* contact_angle_ = nullptr;  // per atom type, radians
   liquid::LiquidBridgeContact contact_;
+  liquid::StepContacts step_contacts_;  // filled in the pair loop, read by the fix
 };
 
 }  // namespace ContactModels

@@ -455,19 +455,22 @@ int FixLiquidBridge::setmask() { return POST_FORCE | PRE_EXCHANGE; }
 
 /* ---------------------------------------------------------------------- */
 
-void FixLiquidBridge::connect(const liquid::LiquidBridgeContact* contact, int volume_offset) {
+void FixLiquidBridge::connect(const liquid::LiquidBridgeContact* contact, int volume_offset,
+                              liquid::StepContacts* pair_contacts) {
   contact_ = contact;
   volume_offset_ = volume_offset;
+  contacts_ = pair_contacts ? pair_contacts : &own_contacts_;
+  contacts_->set_group(groupbit);
 }
 
 void liquid::connect_fix_liquid_bridge(LAMMPS* lmp, const LiquidBridgeContact& contact,
-                                       int volume_history_offset) {
+                                       int volume_history_offset, StepContacts* pair_contacts) {
   Fix* fix = lmp->modify->find_fix_style_strict("liquid/bridge", 0);
   if (!fix)
     lmp->error->all(FLERR, "cohesion liquid/bridge requires a fix liquid/bridge "
                            "(it holds the liquid the bridges are made of)");
   auto* bridges = static_cast<FixLiquidBridge*>(fix);
-  bridges->connect(&contact, volume_history_offset);
+  bridges->connect(&contact, volume_history_offset, pair_contacts);
   lmp->neighbor->register_contact_dist_factor(bridges->required_contact_distance_factor());
 }
 
@@ -577,6 +580,8 @@ void FixLiquidBridge::init() {
                                   "register it)");
   contact_->prepare_tables(rmin_, rmax_);
   table_nodes_at_init_ = built_table_nodes();
+  check_contacts_ = getenv("LIQUID_FIX_CHECK_CONTACTS") != nullptr;
+  pair_list_steps_ = own_pass_steps_ = 0;
   if (model_ == Model::Suction && contact_->force_law() == capillary::ForceLaw::Off && comm->me == 0)
     error->warning(FLERR, "Fix liquid/bridge: model suction with capillary_force off");
 }
@@ -608,14 +613,7 @@ void FixLiquidBridge::for_each_contact(F&& visit, bool all_pairs) {
       const double rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
       const double radsum = radius[i] + radius[j];
       if (!all_pairs && *volume <= 0.0 && rsq >= radsum * radsum) continue;
-      Contact c;
-      c.i = i;
-      c.j = j;
-      c.j_owned = j < nlocal;
-      c.volume = volume;
-      c.r = std::sqrt(rsq);
-      for (int k = 0; k < 3; ++k) c.n[k] = d[k] / c.r;
-      c.gap = c.r - radsum;
+      Contact c(i, j, j < nlocal, volume, d, rsq, radsum);
       visit(c);
     }
   }
@@ -701,6 +699,7 @@ void FixLiquidBridge::unpack_comm(int n, int first, double* buf) {
 /* ---------------------------------------------------------------------- */
 
 void FixLiquidBridge::setup(int) {
+  pair_list_usable_ = false;  // setup reconciles and may initialise volumes
   if (!initialized_) initialise_bridges();
   else reconcile_after_rebuild();
   rebuild_pending_ = false;
@@ -731,6 +730,9 @@ void FixLiquidBridge::post_run() {
     // built inside the run (each costs 0.2-0.9 s of Young-Laplace solves)
     fprintf(screen, "fix liquid/bridge: %d Young-Laplace table nodes built during the run\n",
             contact_ ? built_table_nodes() - table_nodes_at_init_ : 0);
+    fprintf(screen, "fix liquid/bridge: contact lists: %ld steps from the pair loop, %ld by "
+            "a pass of the fix%s\n", pair_list_steps_, own_pass_steps_,
+            check_contacts_ ? " (every pair loop's list checked against a pass)" : "");
   }
   if (!initialized_ || !pair_) return;
   measure_before_rebuild();  // grains may be deleted before the next run
@@ -1051,6 +1053,7 @@ void FixLiquidBridge::initialise_bridges() {
 }
 
 void FixLiquidBridge::post_force(int) {
+  pair_list_usable_ = !rebuild_pending_;  // a reconciliation may change volumes
   if (rebuild_pending_) {
     reconcile_after_rebuild();
     rebuild_pending_ = false;
@@ -1084,8 +1087,36 @@ void FixLiquidBridge::migration_step() {
 }
 
 void FixLiquidBridge::collect_step_contacts() {
-  step_contacts_.clear();  // keeps its storage
-  for_each_contact([&](Contact& c) { step_contacts_.push_back(c); });
+  if (pair_list_usable_ && contacts_->filled_by_pair_loop(update->ntimestep)) {
+    ++pair_list_steps_;
+    if (check_contacts_) check_pair_contacts();
+    return;
+  }
+  ++own_pass_steps_;
+  contacts_->invalidate();
+  std::vector<Contact>& list = step_contacts();
+  list.clear();  // keeps its storage
+  for_each_contact([&](Contact& c) { list.push_back(c); });
+}
+
+// LIQUID_FIX_CHECK_CONTACTS (tests): the pair loop's list must be the one
+// this fix's own pass gives, pair by pair and bit for bit.
+void FixLiquidBridge::check_pair_contacts() {
+  std::vector<Contact> own;
+  for_each_contact([&](Contact& c) { own.push_back(c); });
+  const std::vector<Contact>& pair = step_contacts();
+  size_t k = 0;
+  while (k < own.size() && k < pair.size() && own[k].i == pair[k].i && own[k].j == pair[k].j &&
+         own[k].volume == pair[k].volume && own[k].r == pair[k].r && own[k].gap == pair[k].gap &&
+         own[k].n[0] == pair[k].n[0] && own[k].n[1] == pair[k].n[1] && own[k].n[2] == pair[k].n[2])
+    ++k;
+  if (k == own.size() && k == pair.size()) return;
+  char msg[256];
+  snprintf(msg, sizeof msg,
+           "internal: the pair loop's contact list differs from the neighbour list at step "
+           BIGINT_FORMAT " (entry %zu of %zu / %zu)", update->ntimestep, k, pair.size(),
+           own.size());
+  error->fix_error(FLERR, this, msg);
 }
 
 // The Laplace pressure of a bridge, computed once per volume it has.
@@ -1100,7 +1131,7 @@ double FixLiquidBridge::bridge_pressure(Contact& c) {
 
 void FixLiquidBridge::sum_bridges_per_grain() {
   std::fill(bridge_sum_.begin(), bridge_sum_.end(), 0.0);
-  for (const Contact& c : step_contacts_) {
+  for (const Contact& c : step_contacts()) {
     if (*c.volume <= 0.0) continue;
     bridge_sum_[c.i] += *c.volume;
     if (c.j_owned) bridge_sum_[c.j] += *c.volume;
@@ -1116,7 +1147,7 @@ void FixLiquidBridge::find_ruptures_and_contacts(double counts[2]) {
   double* radius = atom->radius;
   int* type = atom->type;
   const double reach = neighbor->contactDistanceFactor - 1.0, skin = neighbor->skin;
-  for (Contact& c : step_contacts_) {
+  for (Contact& c : step_contacts()) {
     const double V = *c.volume;
     if (V <= 0.0) {
       if (c.gap < 0.0) {  // touching without a bridge: a new contact
@@ -1159,7 +1190,7 @@ void FixLiquidBridge::redistribute_ruptured_liquid() {
   };
 
   // Normalisation A per grain and event, summed at owned ends.
-  for (Contact& c : step_contacts_) {
+  for (Contact& c : step_contacts()) {
     const GrainEvents ev_i = events(c.i), ev_j = events(c.j);
     if (*c.volume <= 0.0 || !(ev_i.any() || (c.j_owned && ev_j.any()))) continue;
     const double P = bridge_pressure(c);
@@ -1180,7 +1211,7 @@ void FixLiquidBridge::redistribute_ruptured_liquid() {
   forward(CommStage::Weights, kMaxEvents);
 
   // Every copy of every surviving bridge takes its share from both ends.
-  for (Contact& c : step_contacts_) {
+  for (Contact& c : step_contacts()) {
     if (*c.volume <= 0.0 || !(events(c.i).any() || events(c.j).any())) continue;
     const double P = bridge_pressure(c);
     const double toward_j[3] = {-c.n[0], -c.n[1], -c.n[2]};
@@ -1222,7 +1253,7 @@ void FixLiquidBridge::formation_stage() {
   forward(CommStage::Formation, 2);
 
   double local_formed = 0.0;
-  for (Contact& c : step_contacts_) {
+  for (Contact& c : step_contacts()) {
     const double supply_i = formation_[2 * c.i], supply_j = formation_[2 * c.j];
     if (*c.volume <= 0.0 && c.gap < 0.0) {  // a new contact
       *c.volume = supply_i + supply_j;
@@ -1242,7 +1273,7 @@ void FixLiquidBridge::formation_stage() {
 // bridges j sharing a grain with i; per grain end this is S_g - n_g P_i.
 void FixLiquidBridge::film_flow_stage() {
   std::fill(pressure_sums_.begin(), pressure_sums_.begin() + 2 * (atom->nlocal + atom->nghost), 0.0);
-  for (Contact& c : step_contacts_) {
+  for (Contact& c : step_contacts()) {
     if (*c.volume <= 0.0) continue;
     const double P = bridge_pressure(c);
     pressure_sums_[2 * c.i] += P;
@@ -1254,7 +1285,7 @@ void FixLiquidBridge::film_flow_stage() {
   }
   forward(CommStage::Pressure, 2);
   const double rate = mu_ * update->dt;
-  for (Contact& c : step_contacts_) {
+  for (Contact& c : step_contacts()) {
     const double V = *c.volume;
     if (V <= 0.0) continue;
     const double P = bridge_pressure(c);  // kept from the pass above
@@ -1287,7 +1318,7 @@ void FixLiquidBridge::suction_step(bool solve) {
     // Between solves: a bridge stretched past s_c gives V/2 to each grain
     // as film, collected into the bridges at the next solve.
     double local_ruptures = 0.0;
-    for (Contact& c : step_contacts_) {
+    for (Contact& c : step_contacts()) {
       const double V = *c.volume;
       if (V <= 0.0) continue;
       const double s_c =
@@ -1322,7 +1353,7 @@ void FixLiquidBridge::suction_step(bool solve) {
   suction_pressure_ = P;
   // Every candidate contact takes V(P, s); the rest of the liquid waits as film.
   double local[3] = {0.0, 0.0, 0.0}, global[3];  // sum, formed, ruptured
-  for (Contact& c : step_contacts_) {  // all candidates: bridged or touching
+  for (Contact& c : step_contacts()) {  // all candidates: bridged or touching
     const double before = *c.volume;
     const bool candidate = before > 0.0 || c.gap < 0.0;
     const double V = candidate ? suction_volume(c, P, nullptr) : 0.0;
@@ -1376,7 +1407,7 @@ double FixLiquidBridge::solve_suction_pressure(double total) {
   auto excess = [&](double x) {  // liquid held at x minus the total, and d/dx
     const double P = -scale * std::exp(x);
     double local[2] = {0.0, 0.0}, global[2];
-    for (const Contact& c : step_contacts_) {
+    for (const Contact& c : step_contacts()) {
       if (!(*c.volume > 0.0 || c.gap < 0.0)) continue;  // (the list's rule, to round-off)
       double dVdP = 0.0;
       local[0] += c.ends() * suction_volume(c, P, &dVdP);
@@ -1402,15 +1433,15 @@ double FixLiquidBridge::solve_suction_pressure(double total) {
 /* ------------------------- outputs ------------------------------------- */
 
 double FixLiquidBridge::totals(double& in_bridges, double& in_films, double& nbridges,
-                               bool step_contacts) {
+                               bool from_step_contacts) {
   double local[3] = {0.0, 0.0, 0.0}, global[3];
   auto add = [&](const Contact& c) {
     if (*c.volume <= 0.0) return;
     local[0] += *c.volume * c.ends();
     local[2] += c.ends();
   };
-  if (step_contacts)
-    for (const Contact& c : step_contacts_) add(c);
+  if (from_step_contacts)
+    for (const Contact& c : step_contacts()) add(c);
   else
     for_each_contact(add);
   for (int i = 0; i < atom->nlocal; ++i) local[1] += film_value(film_[i]);
@@ -1499,7 +1530,7 @@ double FixLiquidBridge::memory_usage() {
          (events_.capacity() + weight_sums_.capacity() + formation_.capacity() +
           pressure_sums_.capacity() + new_count_.capacity() + bridge_sum_.capacity()) *
              sizeof(double) +
-         step_contacts_.capacity() * sizeof(Contact);
+         contacts_->list.capacity() * sizeof(Contact);
 }
 
 void FixLiquidBridge::grow_arrays(int nmax) {

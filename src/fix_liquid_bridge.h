@@ -23,6 +23,7 @@ FixStyle(liquid/bridge,FixLiquidBridge)
 #include "fix.h"
 #include "ghost_image_provider.h"
 #include "liquid_bridge_contact.h"
+#include "step_contacts.h"
 
 namespace liquid {
 
@@ -95,7 +96,8 @@ class FixLiquidBridge : public Fix {
   void unpack_comm(int, int, double*);
 
   /// Called by the cohesion model at pair init (before this fix's init).
-  void connect(const liquid::LiquidBridgeContact* contact, int volume_offset);
+  void connect(const liquid::LiquidBridgeContact* contact, int volume_offset,
+               liquid::StepContacts* pair_contacts);
   /// The neighbor contact_distance_factor that keeps every bridge up to
   /// max_bridge_volume in reach of the pair loop.
   double required_contact_distance_factor();
@@ -213,25 +215,24 @@ class FixLiquidBridge : public Fix {
   void resize_scratch();
   void forward(CommStage stage, int per_atom);
   double totals(double& in_bridges, double& in_films, double& nbridges,
-                bool step_contacts = false);
+                bool from_step_contacts = false);
   double grain_solid_volume_sum(double& ngrains);
   double solve_suction_pressure(double liquid_in_bridges);
 
   // One entry of the pair's neighbour list, with its geometry.
-  struct Contact {
-    int i, j;           // local indices; i is owned, j owned or ghost
-    bool j_owned;
-    double* volume;     // the bridge volume in the contact history
-    double n[3];        // unit vector from j to i
-    double r, gap;      // centre distance, surface gap (< 0: overlap)
-    // The Laplace pressure, kept for the volume it was computed at.
-    double pressure = 0.0, pressure_volume = -1.0;
-    double ends() const { return j_owned ? 1.0 : 0.5; }  // share counted here
-  };
-  // The bridged or touching contacts of this step, collected by one pass
-  // over the neighbour list at the start of post_force (positions do not
-  // change within it); the later stages walk only these. Reused storage.
-  std::vector<Contact> step_contacts_;
+  using Contact = liquid::StepContact;
+  // The bridged or touching contacts of this step (positions do not change
+  // within post_force); the later stages walk only these. Filled by the
+  // cohesion model during the pair loop (the list it owns), or by one pass
+  // of this fix over the neighbour list where the pair loop's list does not
+  // apply (setup, a step with a rebuild's reconciliation, no pair pass).
+  liquid::StepContacts own_contacts_;              // until the model connects
+  liquid::StepContacts* contacts_ = &own_contacts_;
+  std::vector<Contact>& step_contacts() { return contacts_->list; }
+  long pair_list_steps_ = 0, own_pass_steps_ = 0;  // where the lists came from (LIQUID_FIX_STATS)
+  bool check_contacts_ = false;                    // LIQUID_FIX_CHECK_CONTACTS: compare both
+  bool pair_list_usable_ = false;  // no volume changed since the pair loop (post_force)
+  void check_pair_contacts();
   void collect_step_contacts();
   double bridge_pressure(Contact& c);
   double suction_volume(const Contact& c, double pressure, double* dvolume_dpressure);
@@ -248,7 +249,7 @@ namespace liquid {
 /// Called by cohesion liquid/bridge at pair init; defined in
 /// fix_liquid_bridge.cpp.
 void connect_fix_liquid_bridge(LAMMPS_NS::LAMMPS* lmp, const LiquidBridgeContact& contact,
-                               int volume_history_offset);
+                               int volume_history_offset, StepContacts* pair_contacts);
 }  // namespace liquid
 
 #endif

@@ -1,6 +1,7 @@
 """Issue 3: liquid is conserved exactly while a dense wet packing is sheared,
 on 1, 2 and 4 ranks, through a restart, and in a box so small that grains
 meet periodic images of their neighbours; 1- and 2-rank runs agree."""
+import re
 from pathlib import Path
 
 import pytest
@@ -167,3 +168,34 @@ def test_one_and_two_ranks_agree_bridge_by_bridge():
     assert one[0].last("f_liquid[5]") == two[0].last("f_liquid[5]") > 50
     assert one[0].last("f_liquid[6]") == two[0].last("f_liquid[6]")
     assert_same_bridges(one[1], two[1], 1e-9)
+
+
+CONTACT_LISTS = re.compile(r"contact lists: (\d+) steps from the pair loop, (\d+) by a pass of the fix")
+
+
+def assert_pair_lists_checked(run, nsteps):
+    """The run compared the pair loop's contact list with the fix's own pass
+    at every step that used it (LIQUID_FIX_CHECK_CONTACTS: an ERROR on the
+    first difference) and used it on nearly every step."""
+    assert run.returncode == 0, run.output[-3000:]
+    assert not run.error_lines(), run.error_lines()
+    found = CONTACT_LISTS.findall(run.output)
+    assert found, run.output[-2000:]
+    from_pair, by_fix = (sum(int(f[k]) for f in found) for k in (0, 1))
+    assert from_pair + by_fix >= nsteps
+    assert from_pair > 0.9 * nsteps, (from_pair, by_fix)
+
+
+@pytest.mark.parametrize("model,nprocs", [("migration", 1), ("migration", 2), ("suction", 2)])
+def test_pair_loop_contact_list_is_the_fix_pass(model, nprocs, monkeypatch):
+    """cohesion liquid/bridge records the step's bridged and touching pairs in
+    the pair loop; the fix walks that list instead of a second neighbour pass.
+    It must be the fix's own pass bit for bit (pairs, order, geometry, history
+    slot), through ruptures, formations and neighbour rebuilds."""
+    monkeypatch.setenv("LIQUID_FIX_CHECK_CONTACTS", "1")
+    monkeypatch.setenv("LIQUID_FIX_STATS", "1")
+    nsteps = 6000
+    extra = {"every": 5} if model == "suction" else {}
+    run = run_deck("wet_shear.in", nprocs, dict(SHEAR, nsteps=nsteps, model=model, **extra))
+    assert_pair_lists_checked(run, nsteps)
+    assert run.last("f_liquid[5]") > 100, "the check needs ruptures"

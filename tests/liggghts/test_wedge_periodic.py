@@ -5,6 +5,7 @@ open space (no sector) or elsewhere in the sector, rotated onto the run under
 test with numpy, so that a grain that crossed a face must match the reference
 after one rotation by the sector angle."""
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -271,6 +272,20 @@ def test_sheared_sector_one_and_two_ranks_agree(tmp_path_factory):
         assert one.thermo[k]["f_liquid[4]"] == two.thermo[k]["f_liquid[4]"]
         assert one.thermo[k]["f_wedge[1]"] == two.thermo[k]["f_wedge[1]"]
     assert one.last("f_liquid[4]") == pytest.approx(two.last("f_liquid[4]"), rel=0.1)
+
+
+def test_pair_loop_contact_list_across_the_faces(tmp_path, monkeypatch):
+    """The fix walks the contact list the pair loop recorded (images across
+    the faces included); on 2 ranks, with grains crossing the faces and
+    neighbour rebuilds, it must be the fix's own neighbour pass bit for bit
+    (LIQUID_FIX_CHECK_CONTACTS stops the run at the first difference)."""
+    monkeypatch.setenv("LIQUID_FIX_CHECK_CONTACTS", "1")
+    monkeypatch.setenv("LIQUID_FIX_STATS", "1")
+    run = sheared_sector(tmp_path, 2, nshear=4000)
+    found = re.findall(r"contact lists: (\d+) steps from the pair loop, (\d+) by a pass", run.output)
+    assert found and not run.error_lines(), run.output[-2000:]
+    assert int(found[-1][0]) > 0.9 * 4000, found
+    assert run.last("f_wedge[1]") > 0 and run.last("f_wedge[2]") > 0, "faces crossed, images"
 
 
 @pytest.mark.parametrize("nprocs", [1, 2])

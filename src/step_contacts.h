@@ -1,0 +1,78 @@
+// The bridged or touching grain pairs of one timestep, as fix liquid/bridge
+// walks them: filled by cohesion liquid/bridge while LIGGGHTS' pair loop
+// visits the pairs anyway (no second pass over the neighbour list), read by
+// the fix in post_force. doc/fix_liquid_bridge.md, "Cost".
+#ifndef LIQUID_STEP_CONTACTS_H
+#define LIQUID_STEP_CONTACTS_H
+
+#include <cmath>
+#include <vector>
+
+namespace liquid {
+
+/// One pair of the step: i is owned, j owned or ghost (the neighbour list's
+/// order and indices). The geometry is computed exactly as the fix's own
+/// pass computes it (n = d / r), so either source gives the same bits.
+struct StepContact {
+  int i, j;           // local indices
+  bool j_owned;
+  double* volume;     // the bridge volume in the contact history
+  double n[3];        // unit vector from j to i
+  double r, gap;      // centre distance, surface gap (< 0: overlap)
+  // The Laplace pressure, kept for the volume it was computed at.
+  double pressure = 0.0, pressure_volume = -1.0;
+  double ends() const { return j_owned ? 1.0 : 0.5; }  // share counted here
+
+  /// d = x_i - x_j, rsq = |d|^2, radsum = R_i + R_j.
+  StepContact(int i_, int j_, bool j_owned_, double* volume_, const double d[3], double rsq,
+              double radsum)
+      : i(i_), j(j_), j_owned(j_owned_), volume(volume_), r(std::sqrt(rsq)) {
+    for (int k = 0; k < 3; ++k) n[k] = d[k] / r;
+    gap = r - radsum;
+  }
+};
+
+/// The step's contact list and where it came from. The cohesion model owns
+/// it (it lives as long as the pair style); the fix points at it.
+class StepContacts {
+ public:
+  std::vector<StepContact> list;  // reused storage
+
+  /// The fix's group: only pairs of two of its grains are kept.
+  void set_group(int groupbit) {
+    groupbit_ = groupbit;
+    recording_ = false;
+  }
+  /// The pair loop starts a pass at timestep `step`, with the grains'
+  /// masks and `nlocal` owned grains.
+  void begin_pair_pass(long long step, const int* mask, int nlocal) {
+    list.clear();
+    pass_step_ = step;
+    mask_ = mask;
+    nlocal_ = nlocal;
+    recording_ = groupbit_ != 0 && mask != nullptr;
+  }
+  /// A pair the pair loop visits: kept if it touches or holds a bridge,
+  /// both grains in the group (the fix's own selection).
+  void record(int i, int j, double* volume, const double d[3], double rsq, double radsum) {
+    if (!recording_ || !(mask_[i] & groupbit_) || !(mask_[j] & groupbit_)) return;
+    if (!(*volume > 0.0) && rsq >= radsum * radsum) return;
+    list.emplace_back(i, j, j < nlocal_, volume, d, rsq, radsum);
+  }
+  /// True if the list is the pair loop's of timestep `step`.
+  bool filled_by_pair_loop(long long step) const { return recording_ && pass_step_ == step; }
+  /// The list no longer matches the pair loop's (the fix refilled it, or
+  /// volumes changed outside the pair loop): the fix must fill it itself.
+  void invalidate() { recording_ = false; }
+
+ private:
+  long long pass_step_ = -1;
+  int groupbit_ = 0;
+  const int* mask_ = nullptr;
+  int nlocal_ = 0;
+  bool recording_ = false;
+};
+
+}  // namespace liquid
+
+#endif
