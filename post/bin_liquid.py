@@ -39,7 +39,7 @@ import numpy as np
 
 import dumpio
 from postutil import (HelpFormatter, PostError, add_progress_options, parse_range, parse_windows,
-                      run_main, write_csv)
+                      require_columns, run_main, write_csv)
 
 GEOMETRIES = ("linear", "circular")
 
@@ -502,6 +502,40 @@ def radial_profile_table(grid, bridge_records, z_min, last=1):
             "distance_from_outer_wall": grid.a_edges[-1] - grid.a_centres,
             "content": prof.mean(axis=0), "content_sd": prof.std(axis=0),
             "n_snapshots": np.full(len(grid.a_centres), len(steps))}
+
+
+def solution_radial_profile(solution, a_name, a_outer, z_min, window=None, a_centres=None):
+    """Fig. 3's profile of a continuum solution (liquid-continuum's --output CSV: window,
+    {a}, z, q0, rate, q_end, ...): for one window (default: the last), the mean of q_end
+    (and of q0, the start) over the rows with centre z > z_min up to the highest row the
+    solution holds, a cell without a solution (no grains) counting as 0 as an empty bin
+    does in radial_profile_table; on the columns a_centres (default: those the solution
+    holds), NaN where the solution holds no cell (left out of the fit: no grains or no rate
+    in some window); returns {a}, distance_from_outer_wall, content, content_initial."""
+    require_columns(solution, ["window", a_name, "z", "q0", "q_end"], "continuum solution")
+    w = solution["window"]
+    sel = w == (np.nanmax(w) if window is None else window)
+    if not sel.any():
+        raise PostError("continuum solution: no window %s" % window)
+    a_all, z_all = solution[a_name][sel], solution["z"][sel]
+    q_end, q0 = solution["q_end"][sel], solution["q0"][sel]
+    held = np.isfinite(q_end)
+    if not held.any():
+        raise PostError("continuum solution: no solved cell in the window")
+    z_top = z_all[held].max()
+    a_c = np.unique(a_all) if a_centres is None else np.asarray(a_centres, dtype=float)
+    zs = np.unique(z_all[(z_all > z_min) & (z_all <= z_top * (1 + 1e-12))])
+    if len(zs) == 0:
+        raise PostError("continuum solution: no row above z = %.3g mm" % (z_min * 1e3))
+    content, start = np.full(len(a_c), np.nan), np.full(len(a_c), np.nan)
+    for k, a in enumerate(a_c):
+        col = np.isclose(a_all, a, rtol=1e-9, atol=1e-12) & np.isin(z_all, zs)
+        if not np.isfinite(q_end[col]).any():
+            continue
+        content[k] = np.where(np.isfinite(q_end[col]), q_end[col], 0.0).sum() / len(zs)
+        start[k] = np.where(np.isfinite(q0[col]), q0[col], 0.0).sum() / len(zs)
+    return {a_name: a_c, "distance_from_outer_wall": a_outer - a_c, "content": content,
+            "content_initial": start}
 
 
 #: Order of the CSV columns; {a} is x (linear) or r (circular).

@@ -6,7 +6,9 @@ single read of the run's dumps; fig2b alone reads the one snapshot it shows.
   figures.py fig3  --m2 PROFILE.csv [...] --m1 PROFILE.csv [...] --out fig3.png
       Circular cell: liquid content (bridge liquid per sample volume, %) vs distance
       from the outer wall (profile.csv of each run, bin_liquid.radial_profile_table);
-      several runs per model: mean and standard deviation (error bars).
+      several runs per model: mean and standard deviation (error bars); --prediction
+      PROFILE_C.csv [...]: the continuum equation's own profile of each run (pipeline,
+      solved from the first window at a given C), drawn as their mean.
   figures.py fig4  --bins bins.csv --continuum continuum.csv --out fig4.png
       Linear cell: Q_b vs x at several heights, simulation (symbols) and the
       continuum's own prediction (lines): Q_b itself, or the fitted quantity q over
@@ -82,6 +84,24 @@ def fig3(args):
         table["content_" + key] = mean
     if not table:
         raise PostError("fig3 needs --m2 and/or --m1 profile CSVs")
+    preds = [p for group in args.prediction for p in group]
+    if preds:  # the continuum's own profiles (pipeline: profile_C<C>.csv), one per run
+        curves = []
+        for path in preds:
+            t = read_csv(path)
+            require_columns(t, ["distance_from_outer_wall", "content"], path)
+            if len(t["content"]) != len(table["distance_from_outer_wall"]) or not np.allclose(
+                    t["distance_from_outer_wall"], table["distance_from_outer_wall"], rtol=1e-9, atol=1e-12):
+                raise PostError("%s: another radial grid than the simulation's profiles" % path)
+            curves.append(t["content"])
+        curves = np.array(curves)
+        mean = curves.mean(axis=0)
+        scale = np.nanmean(mean) if args.normalize else 0.01
+        ax.plot(table["distance_from_outer_wall"] * 1e3, mean / scale, "k--", lw=1.5,
+                label="%s%s" % (args.label_prediction,
+                                " (mean of %d runs' solutions)" % len(preds) if len(preds) > 1 else ""))
+        table["content_prediction"] = mean
+        ax.legend(fontsize=8)
     ax.axvline(args.r_outer_mm - args.r_slit_mm, color="0.5", ls="--", lw=1)
     ax.text(args.r_outer_mm - args.r_slit_mm, ax.get_ylim()[1], " slit (R = %g mm)" % args.r_slit_mm,
             va="top", color="0.4", fontsize=9)
@@ -540,6 +560,10 @@ def build_parser():
                     help="profile.csv of M1 runs")
     f3.add_argument("--label-m2", default="Simulation M2", help="legend of the M2 runs")
     f3.add_argument("--label-m1", default="Simulation M1", help="legend of the M1 runs")
+    f3.add_argument("--prediction", action="append", nargs="+", default=[], metavar="CSV",
+                    help="the continuum's profile (pipeline: profile_C<C>.csv) of each run, drawn as "
+                         "their mean (a dashed line)")
+    f3.add_argument("--label-prediction", default="continuum equation", help="legend of --prediction")
     f3.add_argument("--r-inner-mm", type=float, default=100.0, help="inner wall radius [mm]")
     f3.add_argument("--r-outer-mm", type=float, default=180.0, help="outer wall radius [mm]")
     f3.add_argument("--r-slit-mm", type=float, default=150.0, help="slit radius [mm]")

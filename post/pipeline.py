@@ -38,8 +38,8 @@ import bin_liquid
 import continuum
 import dumpio
 import shear_band
-from postutil import (HelpFormatter, PostError, add_progress_options, progress_iter, rows_of_window, run_main,
-                      write_csv)
+from postutil import (HelpFormatter, PostError, add_progress_options, progress_iter, read_csv, rows_of_window,
+                      run_main, write_csv)
 from runinfo import find_liquid_source, liquid_conservation, read_run_settings, timestep_from_log
 
 #: bins.csv columns the continuum equation can be fitted to (see --fit-quantity).
@@ -419,6 +419,13 @@ def run_pipeline(args):
             cmp_["output"] = stem + ".csv"
             summary["continuum_compare"] = cmp_
             summary["outputs"]["continuum_compare"] = cmp_["output"]
+            if st.geometry == "circular":  # Fig. 3's profile of the solution at that C
+                pred = bin_liquid.solution_radial_profile(read_csv(cmp_["output"]), grid.a_name,
+                                                          grid.a_edges[-1], args.trend_z_min_mm * 1e-3,
+                                                          a_centres=grid.a_centres)
+                pred_csv = stem.replace("continuum_", "profile_") + ".csv"
+                write_csv(pred_csv, pred)
+                summary["outputs"]["profile_compare"] = pred_csv
         if args.c_of_z:
             cz = c_of_z(args, solver, bins_csv, dt, args.fit_quantity, grid.z_centres,
                         float(np.diff(grid.z_edges)[0]), out)
@@ -496,7 +503,10 @@ def draw_figures(args, st, s, out, bins_csv, atoms, bridges):
             fig4(cmp_["output"], cmp_["C_mm2"], png)
             s["outputs"]["fig4_compare"] = png
     else:
-        figures.run(["fig3", "--m2", s["outputs"]["profile"], "--label-m2", label,
+        pred = s["outputs"].get("profile_compare")
+        pred_opts = ["--prediction", pred, "--label-prediction",
+                     "continuum, C = %g mm$^2$" % s["continuum_compare"]["C_mm2"]] if pred else []
+        figures.run(["fig3", "--m2", s["outputs"]["profile"], "--label-m2", label] + pred_opts + [
                      "--r-outer-mm", "%g" % (st.rs.get("r_outer", 0.180) * 1e3),
                      "--r-inner-mm", "%g" % (st.rs.get("r_inner", 0.100) * 1e3),
                      "--r-slit-mm", "%g" % (st.slit * 1e3), "--out", os.path.join(out, "fig3.png")])

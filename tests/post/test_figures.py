@@ -166,3 +166,47 @@ def test_cost_and_c_of_z_figures(tmp_path):
     p = run_script("figures.py", "c-of-z", "--csv", tmp_path / "cz.csv", "--out", tmp_path / "z.png")
     assert p.returncode == 0, p.stderr
     assert (tmp_path / "c.png").stat().st_size > 10000 and (tmp_path / "z.png").stat().st_size > 10000
+
+
+def test_solution_profile_is_the_row_mean_above_z_min():
+    """Fig. 3's profile of a continuum solution: the last window's q_end averaged over the
+    rows above z_min up to the highest solved row, a cell without a solution counting 0;
+    q0 likewise (by hand: two radii, rows at 2.5, 3.5, 4.5, 5.5 mm, the top one unsolved
+    at r = 11 mm and nowhere solved above 4.5 mm at r = 13 mm)."""
+    nan = float("nan")
+    rows = []  # window, r, z, q0, q_end
+    for w, f in ((1, 1.0), (2, 2.0)):
+        rows += [(w, 0.011, 0.0025, 9.0, 9.0), (w, 0.011, 0.0035, 1.0, 1.0 * f),
+                 (w, 0.011, 0.0045, 1.0, 3.0 * f), (w, 0.011, 0.0055, 1.0, 5.0 * f),
+                 (w, 0.013, 0.0025, 9.0, 9.0), (w, 0.013, 0.0035, 2.0, 4.0 * f),
+                 (w, 0.013, 0.0045, 2.0, 2.0 * f), (w, 0.013, 0.0055, nan, nan)]
+    cols = list(zip(*rows))
+    sol = {k: np.array(v, dtype=float) for k, v in zip(("window", "r", "z", "q0", "q_end"), cols)}
+    p = bin_liquid.solution_radial_profile(sol, "r", 0.032, z_min=0.0034)
+    np.testing.assert_allclose(p["r"], [0.011, 0.013])
+    np.testing.assert_allclose(p["distance_from_outer_wall"], [0.021, 0.019])
+    np.testing.assert_allclose(p["content"], [(2 + 6 + 10) / 3, (8 + 4 + 0) / 3], rtol=1e-14)
+    np.testing.assert_allclose(p["content_initial"], [1.0, 4.0 / 3], rtol=1e-14)
+    first = bin_liquid.solution_radial_profile(sol, "r", 0.032, z_min=0.0034, window=1)
+    np.testing.assert_allclose(first["content"], [3.0, 2.0], rtol=1e-14)
+    # on the simulation's columns: one the solution does not hold is NaN
+    on_grid = bin_liquid.solution_radial_profile(sol, "r", 0.032, z_min=0.0034, a_centres=[0.009, 0.011, 0.013])
+    assert np.isnan(on_grid["content"][0])
+    np.testing.assert_allclose(on_grid["content"][1:], p["content"], rtol=1e-14)
+
+
+def test_fig3_draws_the_continuum_prediction(tmp_path):
+    """--prediction: the mean of the runs' solution profiles, on the simulation's grid (an
+    other grid is an error)."""
+    d = np.array([0.021, 0.019, 0.017])
+    sim, pa, pb, bad = (str(tmp_path / n) for n in ("sim.csv", "pa.csv", "pb.csv", "bad.csv"))
+    write_csv(sim, {"distance_from_outer_wall": d, "content": np.array([0.010, 0.006, 0.010])})
+    write_csv(pa, {"distance_from_outer_wall": d, "content": np.array([0.011, 0.007, 0.009])})
+    write_csv(pb, {"distance_from_outer_wall": d, "content": np.array([0.009, 0.005, 0.011])})
+    write_csv(bad, {"distance_from_outer_wall": d[:2], "content": np.array([0.01, 0.01])})
+    out, csv = tmp_path / "fig3.png", tmp_path / "fig3.csv"
+    p = run_script("figures.py", "fig3", "--m2", sim, "--prediction", pa, pb, "--out", out, "--csv", csv)
+    assert p.returncode == 0, p.stderr
+    np.testing.assert_allclose(read_csv(str(csv))["content_prediction"], [0.010, 0.006, 0.010], rtol=1e-9)
+    p = run_script("figures.py", "fig3", "--m2", sim, "--prediction", bad, "--out", out)
+    assert p.returncode != 0 and "another radial grid" in p.stderr

@@ -281,6 +281,15 @@ def test_circular_pipeline_end_to_end(tmp_path, solver_binary):
     prof = read_csv(os.path.join(str(tmp_path / "run" / "post"), "profile.csv"))
     k = int(np.argmin(prof["content"]))
     assert prof["r"][k] == pytest.approx(0.150, abs=4e-3)
+    # the continuum's own Fig. 3 profile at the compared C (0.0675 mm^2 by default): on the
+    # simulation's grid, conserving the start's liquid over the profile's rows to a few %
+    pred = read_csv(s["outputs"]["profile_compare"])
+    np.testing.assert_allclose(pred["distance_from_outer_wall"], prof["distance_from_outer_wall"], rtol=1e-12)
+    held = np.isfinite(pred["content"])
+    assert held.sum() >= len(held) - 3
+    w = pred["r"][held]  # ring areas
+    assert np.sum(w * pred["content"][held]) == pytest.approx(np.sum(w * pred["content_initial"][held]),
+                                                              rel=0.05)
 
 
 def test_read_thermo_with_several_runs_and_warnings(tmp_path):
