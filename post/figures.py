@@ -84,23 +84,25 @@ def fig3(args):
         table["content_" + key] = mean
     if not table:
         raise PostError("fig3 needs --m2 and/or --m1 profile CSVs")
-    preds = [p for group in args.prediction for p in group]
-    if preds:  # the continuum's own profiles (pipeline: profile_C<C>.csv), one per run
+    labels = list(args.label_prediction or [])
+    if len(labels) > len(args.prediction):
+        raise PostError("fig3: %d --label-prediction for %d --prediction" % (len(labels), len(args.prediction)))
+    for k, group in enumerate(args.prediction):  # the continuum's own profiles (profile_C<C>*.csv), one per run
         curves = []
-        for path in preds:
+        for path in group:
             t = read_csv(path)
             require_columns(t, ["distance_from_outer_wall", "content"], path)
             if len(t["content"]) != len(table["distance_from_outer_wall"]) or not np.allclose(
                     t["distance_from_outer_wall"], table["distance_from_outer_wall"], rtol=1e-9, atol=1e-12):
                 raise PostError("%s: another radial grid than the simulation's profiles" % path)
             curves.append(t["content"])
-        curves = np.array(curves)
-        mean = curves.mean(axis=0)
+        mean = np.array(curves).mean(axis=0)
         scale = np.nanmean(mean) if args.normalize else 0.01
-        ax.plot(table["distance_from_outer_wall"] * 1e3, mean / scale, "k--", lw=1.5,
-                label="%s%s" % (args.label_prediction,
-                                " (mean of %d runs' solutions)" % len(preds) if len(preds) > 1 else ""))
-        table["content_prediction"] = mean
+        label = labels[k] if k < len(labels) else "continuum equation"
+        ax.plot(table["distance_from_outer_wall"] * 1e3, mean / scale, ("--", ":", "-.")[k % 3], color="k",
+                lw=1.5, label=label + (" (mean of %d runs' solutions)" % len(group) if len(group) > 1 else ""))
+        table["content_prediction" + ("_%d" % (k + 1) if k else "")] = mean
+    if args.prediction:
         ax.legend(fontsize=8)
     ax.axvline(args.r_outer_mm - args.r_slit_mm, color="0.5", ls="--", lw=1)
     ax.text(args.r_outer_mm - args.r_slit_mm, ax.get_ylim()[1], " slit (R = %g mm)" % args.r_slit_mm,
@@ -562,8 +564,8 @@ def build_parser():
     f3.add_argument("--label-m1", default="Simulation M1", help="legend of the M1 runs")
     f3.add_argument("--prediction", action="append", nargs="+", default=[], metavar="CSV",
                     help="the continuum's profile (pipeline: profile_C<C>.csv) of each run, drawn as "
-                         "their mean (a dashed line)")
-    f3.add_argument("--label-prediction", default="continuum equation", help="legend of --prediction")
+                         "their mean; repeat for another prediction (dashed, dotted, dash-dotted)")
+    f3.add_argument("--label-prediction", action="append", help="legend of each --prediction, in order")
     f3.add_argument("--r-inner-mm", type=float, default=100.0, help="inner wall radius [mm]")
     f3.add_argument("--r-outer-mm", type=float, default=180.0, help="outer wall radius [mm]")
     f3.add_argument("--r-slit-mm", type=float, default=150.0, help="slit radius [mm]")

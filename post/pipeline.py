@@ -419,13 +419,18 @@ def run_pipeline(args):
             cmp_["output"] = stem + ".csv"
             summary["continuum_compare"] = cmp_
             summary["outputs"]["continuum_compare"] = cmp_["output"]
-            if st.geometry == "circular":  # Fig. 3's profile of the solution at that C
-                pred = bin_liquid.solution_radial_profile(read_csv(cmp_["output"]), grid.a_name,
-                                                          grid.a_edges[-1], args.trend_z_min_mm * 1e-3,
-                                                          a_centres=grid.a_centres)
-                pred_csv = stem.replace("continuum_", "profile_") + ".csv"
-                write_csv(pred_csv, pred)
-                summary["outputs"]["profile_compare"] = pred_csv
+            if st.geometry == "circular":  # Fig. 3's profiles of the solutions at that C
+                uni = continuum.run_solver(solver, _solver_common(args, bins_csv, dt, args.fit_quantity) + [
+                    "--C-mm2", repr(args.compare_c_mm2), "--initial-state", "uniform",
+                    "--output", stem + "_uniform.csv"], stem + "_uniform.json")
+                summary["continuum_compare_uniform"] = {k: uni.get(k) for k in (
+                    "relative_rms_residual", "residual_over_no_transport", "integral_relative_change")}
+                for key, sol in (("profile_compare", stem + ".csv"), ("profile_compare_uniform", stem + "_uniform.csv")):
+                    pred = bin_liquid.solution_radial_profile(read_csv(sol), grid.a_name, grid.a_edges[-1],
+                                                              args.trend_z_min_mm * 1e-3, a_centres=grid.a_centres)
+                    pred_csv = sol.replace("continuum_", "profile_")
+                    write_csv(pred_csv, pred)
+                    summary["outputs"][key] = pred_csv
         if args.c_of_z:
             cz = c_of_z(args, solver, bins_csv, dt, args.fit_quantity, grid.z_centres,
                         float(np.diff(grid.z_edges)[0]), out)
@@ -503,9 +508,12 @@ def draw_figures(args, st, s, out, bins_csv, atoms, bridges):
             fig4(cmp_["output"], cmp_["C_mm2"], png)
             s["outputs"]["fig4_compare"] = png
     else:
-        pred = s["outputs"].get("profile_compare")
-        pred_opts = ["--prediction", pred, "--label-prediction",
-                     "continuum, C = %g mm$^2$" % s["continuum_compare"]["C_mm2"]] if pred else []
+        pred_opts = []
+        for key, start in (("profile_compare_uniform", "from a uniform start"),
+                           ("profile_compare", "from the first window")):
+            if s["outputs"].get(key):
+                pred_opts += ["--prediction", s["outputs"][key], "--label-prediction",
+                              "continuum, C = %g mm$^2$, %s" % (s["continuum_compare"]["C_mm2"], start)]
         figures.run(["fig3", "--m2", s["outputs"]["profile"], "--label-m2", label] + pred_opts + [
                      "--r-outer-mm", "%g" % (st.rs.get("r_outer", 0.180) * 1e3),
                      "--r-inner-mm", "%g" % (st.rs.get("r_inner", 0.100) * 1e3),

@@ -127,14 +127,15 @@ def as_number(v):
 def band_table(args):
     rows = [band_row(load(r), r, args.by) for r in args.runs]
     fmt = lambda v, f="%.4g": (f % v) if v is not None and math.isfinite(v) else "n/a"  # noqa: E731
+    gfmt = lambda g: "" if g is None else (fmt(g) if isinstance(g, (int, float)) else str(g))  # noqa: E731
     print("%-28s %-12s %-24s %9s %8s %8s %8s %8s" % ("run", args.by or "", "sheared", "centre", "W", "deplet.",
                                                       "liq.rat", "br.rat"))
     for r in rows:
         print("%-28s %-12s %-24s %9s %8s %7s%% %8s %8s" % (
-            r["run"][:28], fmt(r["group"]) if r["group"] is not None else "", (r["shear"] or "")[:24],
+            r["run"][:28], gfmt(r["group"]), (r["shear"] or "")[:24],
             fmt(r["centre_mm"]), fmt(r["width_mm"]), fmt(r["depletion_pct"], "%.1f"),
             fmt(r["liquid_ratio"], "%.3f"), fmt(r["bridge_ratio"], "%.3f")))
-    groups = sorted({r["group"] for r in rows}, key=lambda g: (g is None, g))
+    groups = sorted({r["group"] for r in rows}, key=lambda g: (g is None, str(g) if isinstance(g, str) else g))
     for g in groups:
         sel = [r for r in rows if r["group"] == g]
         for col, label in BAND_COLUMNS:
@@ -142,7 +143,10 @@ def band_table(args):
             print("%s%s: %s, sd %s, standard error %s over %d run(s)"
                   % ("" if g is None else "%s = %s: " % (args.by, g), label, fmt(m), fmt(sd), fmt(se), len(sel)))
     if args.csv:
-        cols = {"group": np.array([as_number(r["group"]) for r in rows])}
+        if any(isinstance(r["group"], str) for r in rows):  # e.g. --by model: the groups' order above
+            cols = {"group_index": np.array([groups.index(r["group"]) for r in rows])}
+        else:
+            cols = {"group": np.array([as_number(r["group"]) for r in rows])}
         cols.update({c: np.array([np.nan if r[c] is None else r[c] for r in rows], dtype=float)
                      for c, _ in BAND_COLUMNS})
         write_csv(args.csv, cols)

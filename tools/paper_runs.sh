@@ -25,18 +25,31 @@
 #                                             De = $RATE_DE (mu and dt_frac from post/deborah.py mu on the
 #                                             reference), one at half the wall speed at De = $RATE_CHECK_DE;
 #                                             all from the reference's packing; then rate.csv, rate.png
+#   tools/paper_runs.sh sector OUT [TURNS]    the paper's sector (issue 11, doc/fix_wedge_periodic.md):
+#                                             M2 for each seed pair of $SECTOR_SEEDS (3) and M1 (the
+#                                             first pair), TURNS (8) turns at the fast setting
+#                                             (E = 1 MPa, 37.5 s per turn), $SECTOR_JOBS (2) runs at
+#                                             a time on one rank each (about 6 h each on a free
+#                                             core); a run with restart files goes on from the
+#                                             newer one; then post-sector
 #   tools/paper_runs.sh post-linear OUT       post-processing only (also of an unfinished run:
 #   tools/paper_runs.sh post-circular OUT     every dump written so far is used)
+#   tools/paper_runs.sh post-sector OUT [C]   the pipeline on every sector run, with the continuum
+#                                             solved at C mm^2 (the linear cell's C; 0.0675) for the
+#                                             prediction; fig3 (M2 mean and sd, M1, prediction),
+#                                             trend of every run, band table by model
 #
 # Environment: NP_LINEAR (2) ranks for the linear runs; RUN_TIME_LIMIT (e.g. 55m,
 # empty: none) stops the circular runs after that time (timeout), keeping their
 # dumps; YOUNGS (stiffness sweep); RATE_DE (0.03 0.1 0.3 1 3 10 30 100) and
-# RATE_CHECK_DE (1), RATE_CHECK_SPEED (0.045 m/s) for the rate sweep; a run folder that
+# RATE_CHECK_DE (1), RATE_CHECK_SPEED (0.045 m/s) for the rate sweep; SECTOR_SEEDS
+# (seed:ins_seed pairs), SECTOR_JOBS, SECTOR_C and SECTOR_POST_OPTS (more pipeline options,
+# e.g. --n-windows 3 for an unfinished run) for the sector; a run folder that
 # already has a final restart is not run again (delete it to rerun).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
-usage() { sed -n '2,35p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,46p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [ $# -ge 2 ] || usage
 WHAT="$1"; OUT="$2"
 mkdir -p "$OUT"
@@ -50,6 +63,9 @@ LINEAR_VARS=(-var pressure 900 -var speed 0.09 -var nthermo 400 -var nrestart 40
 # Reduced circular ring: widths and filling in proportion to a 5 mm band.
 CIRC_VARS=(-var r_in_mm 10 -var r_slit_mm 20 -var r_out_mm 32 -var height_mm 5
            -var period 10 -var ndumps 60 -var nvtk 6 -var nthermo 300)
+# The paper's sector at the fast setting (doc/fix_wedge_periodic.md, "The paper's runs").
+SECTOR_VARS=(-var youngs 1e6 -var period 37.5 -var ndumps 16 -var nvtk 2 -var nthermo 400 -var nrestart 80)
+SECTOR_SEEDS="${SECTOR_SEEDS:-15485863:67867967 32452843:86028121 49979687:104395301}"
 # Pipeline options of the linear cell (the rest from run.json).
 LINEAR_POST=(--z-range-mm 0:19 --bin-height-mm 2 --n-windows 5)
 
@@ -97,6 +113,71 @@ post_circular() {
     --r-inner-mm 10 --r-slit-mm 20 --r-outer-mm 32 --out "$OUT/fig3.png" --csv "$OUT/fig3.csv"
   "$PY" "$REPO_ROOT/post/figures.py" trend --run "M2=$m2/post/trend.csv" --run "M1=$m1/post/trend.csv" \
     --shear-label "shear [turns]" --out "$OUT/trend.png"
+}
+
+run_sector() {  # run_dir model seed ins_seed turns: one rank; goes on from a restart file if any
+  local dir="$1" model="$2" seed="$3" ins="$4" turns="$5" from=()
+  if [ -f "$dir/split_bottom_sector.restart" ]; then log "$dir: done already"; return 0; fi
+  if ls "$dir"/shear.restart.[12] > /dev/null 2>&1; then
+    from=(-var from continue -var restart_file "$(ls -t "$dir"/shear.restart.[12] | head -1)")
+    log "$dir: continuing from ${from[3]}"
+  else
+    log "sector, $model, seeds $seed / $ins, $turns turns in $dir"
+  fi
+  mkdir -p "$dir"
+  mpirun -np 1 "$BUILD_DIR/liggghts-liquid" -in input_scripts/split_bottom_sector.in -log none \
+    -var outdir "$dir" -var model "$model" -var seed "$seed" -var ins_seed "$ins" -var turns "$turns" \
+    -var python "$PY" "${SECTOR_VARS[@]}" "${from[@]}" >> "$dir.screen" 2>&1
+}
+
+sector_runs() {  # turns
+  local jobs=() k=0 pair
+  for pair in $SECTOR_SEEDS; do
+    k=$((k + 1)); jobs+=("$OUT/m2_s$k migration ${pair%%:*} ${pair##*:}")
+  done
+  pair="${SECTOR_SEEDS%% *}"; jobs+=("$OUT/m1_s1 suction ${pair%%:*} ${pair##*:}")
+  local running=0 job
+  for job in "${jobs[@]}"; do
+    # shellcheck disable=SC2086
+    run_sector $job "$1" &
+    running=$((running + 1))
+    if [ "$running" -ge "${SECTOR_JOBS:-2}" ]; then wait -n || true; running=$((running - 1)); fi
+  done
+  wait
+}
+
+post_sector() {  # C [mm^2] of the continuum prediction
+  local c="$1" d m2=() m1=() pred=() pred_m=() trends=()
+  for d in "$OUT"/m2_s* "$OUT"/m1_s*; do
+    [ -f "$d/run.json" ] || continue
+    # shellcheck disable=SC2086
+    "$PY" "$REPO_ROOT/post/pipeline.py" "$d" --compare-c-mm2 "$c" --no-progress ${SECTOR_POST_OPTS:-} \
+      | tee "$d/summary.txt"
+    case "$(basename "$d")" in
+      m2_*) m2+=("$d/post/profile.csv"); pred+=("$d/post/profile_C${c}_uniform.csv")
+            pred_m+=("$d/post/profile_C$c.csv")
+            trends+=(--run "M2 $(basename "$d")=$d/post/trend.csv") ;;
+      m1_*) m1+=("$d/post/profile.csv"); trends+=(--run "M1 $(basename "$d")=$d/post/trend.csv") ;;
+    esac
+  done
+  [ ${#m2[@]} -gt 0 ] || { log "no sector run with a run.json in $OUT"; return 1; }
+  local radii
+  radii=$("$PY" -c 'import json, sys; r = json.load(open(sys.argv[1]))
+print("--r-inner-mm %g --r-slit-mm %g --r-outer-mm %g" % (r["r_inner"] * 1e3, r["slit"] * 1e3, r["r_outer"] * 1e3))' \
+    "$(dirname "$(dirname "${m2[0]}")")/run.json")
+  # shellcheck disable=SC2086
+  local m1_opts=()
+  [ ${#m1[@]} -gt 0 ] && m1_opts=(--m1 "${m1[@]}")
+  "$PY" "$REPO_ROOT/post/figures.py" fig3 --m2 "${m2[@]}" "${m1_opts[@]}" \
+    --prediction "${pred[@]}" --label-prediction "continuum, C = $c mm\$^2\$, from a uniform start" \
+    --prediction "${pred_m[@]}" --label-prediction "continuum, C = $c mm\$^2\$, from the first window" $radii \
+    --title "sector, bridges above z = 3.4 mm, last window" --out "$OUT/fig3.png" --csv "$OUT/fig3.csv"
+  "$PY" "$REPO_ROOT/post/figures.py" trend "${trends[@]}" --shear-label "shear [turns]" \
+    --out "$OUT/trend.png"
+  local done_dirs=()
+  for d in "${m2[@]}" "${m1[@]}"; do done_dirs+=("$(dirname "$(dirname "$d")")"); done
+  "$PY" "$REPO_ROOT/post/runs_table.py" --band --by model "${done_dirs[@]}" \
+    --csv "$OUT/band.csv" | tee "$OUT/band.txt"
 }
 
 # The rate sweep (doc/split_bottom_cells.md, "The rate sweep"). With capillary_force off
@@ -147,8 +228,8 @@ if r.get("De_c"): print("--de-c=%g" % r["De_c"])' "$OUT/paper.json" "$OUT/refere
 }
 
 case "$WHAT" in
-  linear|linear-seeds|stiffness|circular|rate) prepare_build ;;
-  post-linear|post-circular) ;;
+  linear|linear-seeds|stiffness|circular|rate|sector) prepare_build ;;
+  post-linear|post-circular|post-sector) ;;
   *) usage ;;
 esac
 setup_mpi_env
@@ -195,5 +276,9 @@ case "$WHAT" in
     run_rate "${3:-2}" ;;
   post-linear) post_linear_dir "$OUT/linear_m2" ;;
   post-circular) post_circular ;;
+  sector)
+    sector_runs "${3:-8}"
+    post_sector "${SECTOR_C:-0.0675}" ;;
+  post-sector) post_sector "${3:-0.0675}" ;;
 esac
 log "done: $OUT"

@@ -44,6 +44,8 @@ options (default in brackets):
   --q-column NAME         liquid field [bridge_volume_mean = Q_b]
   --rate-column NAME      rate field [gamma_dot]; gamma_dot_per_disp for displacement units
   --initial-window W      window of Q(t=0): first, last or a number [first]
+  --initial-state S       measured: Q(t=0) is that window's Q; uniform: its mean over the
+                          active cells, everywhere (same integral) [measured]
   --rate-window W         mean: mean over the windows from the initial to the target window,
                           each weighted by its sheared time (n_snapshots, less one for the
                           run's first snapshot, see --rest-snapshot); piecewise: segments
@@ -133,7 +135,8 @@ Args parse_args(int argc, char** argv) {
                                           "--z-max-mm", "--C-mm2", "--C-range-mm2", "--steps",
                                           "--scheme", "--output", "--report", "--targets",
                                           "--time-per-step", "--rest-snapshot", "--active",
-                                          "--residual-z-mm", "--profile", "--profile-points"};
+                                          "--residual-z-mm", "--profile", "--profile-points",
+                                          "--initial-state"};
     bool known = false;
     for (const char* name : kValued) known = known || opt == name;
     if (!known) usage_error("unknown option " + opt);
@@ -144,6 +147,10 @@ Args parse_args(int argc, char** argv) {
     else if (opt == "--q-column") a.load.q_column = val;
     else if (opt == "--rate-column") a.load.rate_column = val;
     else if (opt == "--initial-window") a.load.initial_window = val;
+    else if (opt == "--initial-state") {
+      if (val != "measured" && val != "uniform") usage_error("--initial-state " + val + ": expected measured or uniform");
+      a.load.initial_state = val;
+    }
     else if (opt == "--rate-window") a.load.rate_window = val;
     else if (opt == "--target-window") { a.load.target_window = val; a.load.want_target = true; }
     else if (opt == "--target") { a.load.target_file = val; a.load.want_target = true; }
@@ -362,6 +369,7 @@ int run(const Args& args) {
         << "  \"dropped_cells\": " << lp.dropped_cells << ",\n"
         << "  \"dropped_rows\": " << lp.dropped_rows << ",\n"
         << "  \"initial_window\": " << lp.initial_window << ",\n"
+        << "  \"initial_state\": \"" << args.load.initial_state << "\",\n"
         << "  \"target_window\": " << last.window << ",\n"
         << "  \"rate_weights\": {";
     for (std::size_t k = 0; k < lp.windows.size(); ++k)

@@ -32,6 +32,7 @@ struct LoadOptions {
   std::string q_column = "bridge_volume_mean";
   std::string rate_column = "gamma_dot";
   std::string initial_window = "first";
+  std::string initial_state = "measured";  // measured (the window's Q) | uniform (its mean)
   std::string rate_window = "mean";  // mean | piecewise | N
   std::string target_window = "last";
   std::string targets = "one";       // one (target_window) | all (every window after the initial)
@@ -188,6 +189,22 @@ inline std::vector<double> rate_weights(const CsvTable& t, const std::vector<int
   return w;
 }
 
+// The uniform start: every active cell holds the initial window's mean Q
+// over the active cells (weighted by cell volume), so the integral is the
+// measured one.
+inline void uniform_initial_state(const Grid& grid, Problem& p) {
+  double sum = 0.0, volume = 0.0;
+  for (int c = 0; c < grid.cells(); ++c)
+    if (p.active[c]) {
+      const double v = grid.volume(c / grid.nz());
+      sum += p.q0[c] * v;
+      volume += v;
+    }
+  if (!(volume > 0.0)) return;
+  for (int c = 0; c < grid.cells(); ++c)
+    if (p.active[c]) p.q0[c] = sum / volume;
+}
+
 }  // namespace detail
 
 inline LoadedProblem load_problem(const LoadOptions& o) {
@@ -278,6 +295,7 @@ inline LoadedProblem load_problem(const LoadOptions& o) {
     }
   for (int j = 0; j < grid.nz(); ++j)
     if (row_cells[j] > 0 && row_active[j] == 0) ++lp.dropped_rows;
+  if (o.initial_state == "uniform") detail::uniform_initial_state(grid, base);
 
   const CsvTable* target_table = &t;
   CsvTable tt;

@@ -462,3 +462,37 @@ def test_residual_z_range_and_per_window_report(tmp_path, solver_binary):
     assert r["C_mm2"] == pytest.approx(0.0675 / 2, rel=1e-3)
     o = read_csv(str(tmp_path / "o.csv"))
     assert sorted(set(o["window"].astype(int))) == [1, 2, 3]
+
+
+@pytest.mark.parametrize("geometry", ["linear", "circular"])
+def test_uniform_initial_state_is_the_measured_mean(tmp_path, solver_binary, geometry):
+    """--initial-state uniform: Q(t=0) is the initial window's mean Q over the active cells,
+    weighted by cell volume (r da dz in the circular cell), the same in every active cell,
+    so that the integral is the measured one; measured (the default) keeps the window's Q."""
+    a, z, qs, rates, extra = shear_run()
+    u = np.linspace(-1.0, 1.0, len(a))[:, None]
+    bump = 1.0 + 0.5 * np.exp(-(3.0 * u) ** 2) * (z[None, :] > z.mean())
+    qs[0] = qs[0] * bump
+    path = str(tmp_path / "b.csv")
+    write_windows(path, a, z, qs, rates, extra)
+    if geometry == "circular":
+        text = open(path).read().split("\n", 1)
+        open(path, "w").write(text[0].replace("x_lo", "r_lo").replace("x_hi", "r_hi").replace(",x,", ",r,")
+                              + "\n" + text[1])
+    out = {}
+    for state in ("measured", "uniform"):
+        o = tmp_path / ("o_%s.csv" % state)
+        run_binary(solver_binary, "--input", path, "--time-per-step", "1", "--C-mm2", "0.0675", "--z-min-mm", "-1",
+                   "--initial-state", state, "--output", o, "--report", tmp_path / "r.json")
+        out[state] = read_csv(str(o))
+        assert json.load(open(tmp_path / "r.json"))["initial_state"] == state
+    col = "r" if geometry == "circular" else "x"
+    w = out["measured"][col] if geometry == "circular" else np.ones_like(out["measured"]["q0"])
+    mean = np.sum(w * out["measured"]["q0"]) / np.sum(w)
+    np.testing.assert_allclose(out["measured"]["q0"], np.ravel(qs[0]), rtol=1e-9)
+    np.testing.assert_allclose(out["uniform"]["q0"], mean, rtol=1e-9)
+    assert np.ptp(out["measured"]["q0"]) > 0.3 * mean
+    assert np.sum(w * out["uniform"]["q_end"]) == pytest.approx(np.sum(w * out["measured"]["q_end"]), rel=1e-9)
+    p = subprocess.run([solver_binary, "--input", path, "--time-per-step", "1", "--initial-state", "flat"],
+                       capture_output=True, text=True)
+    assert p.returncode != 0 and "expected measured or uniform" in p.stderr

@@ -285,6 +285,12 @@ def test_circular_pipeline_end_to_end(tmp_path, solver_binary):
     # simulation's grid, conserving the start's liquid over the profile's rows to a few %
     pred = read_csv(s["outputs"]["profile_compare"])
     np.testing.assert_allclose(pred["distance_from_outer_wall"], prof["distance_from_outer_wall"], rtol=1e-12)
+    # and from a uniform start: one Q in every solved cell, the same liquid
+    sol = read_csv(os.path.join(str(tmp_path / "run" / "post"), "continuum_C0.0675_uniform.csv"))
+    q0 = sol["q0"][np.isfinite(sol["q_end"]) & (sol["q0"] > 0)]
+    assert len(q0) > 100 and np.ptp(q0) <= 1e-9 * q0.mean()
+    uni = read_csv(s["outputs"]["profile_compare_uniform"])
+    np.testing.assert_allclose(uni["distance_from_outer_wall"], prof["distance_from_outer_wall"], rtol=1e-12)
     held = np.isfinite(pred["content"])
     assert held.sum() >= len(held) - 3
     w = pred["r"][held]  # ring areas

@@ -7,9 +7,10 @@ from conftest import run_script
 from postutil import read_csv
 
 
-def write_summary(folder, sector, centre, width, depletion, liquid_ratio, bridge_ratio, c_liquid=0.1, c_qb=0.05):
+def write_summary(folder, sector, centre, width, depletion, liquid_ratio, bridge_ratio, c_liquid=0.1, c_qb=0.05,
+                  model="migration"):
     folder.mkdir(parents=True)
-    (folder / "run.json").write_text(json.dumps({"sector_angle": sector}))
+    (folder / "run.json").write_text(json.dumps({"sector_angle": sector, "model": model}))
     summary = {"run_dir": str(folder), "run_settings": str(folder / "run.json"),
                "windows": [{"index": 0, "shear_text": "0-1 turns"}],
                "band": {"surface_centre": centre, "surface_width": width},
@@ -42,3 +43,16 @@ def test_c_table_mean_and_standard_error(tmp_path):
     out = run_script("runs_table.py", *runs).stdout
     # mean 0.12, sd 0.02, standard error 0.02 / sqrt(3)
     assert "C fitted to the bridge liquid per volume: 0.12 mm^2, sd 0.02, standard error 0.01155 over 3 run(s)" in out
+
+
+def test_band_table_by_a_word_key(tmp_path):
+    """--by model (a word, not a number): grouped and printed by name; the CSV gives the
+    group's index in the printed order (migration, suction)."""
+    runs = [write_summary(tmp_path / "m2a", 0.0873, 0.147, 0.004, 0.30, 0.60, 0.95),
+            write_summary(tmp_path / "m1", 0.0873, 0.148, 0.004, 0.05, 0.95, 0.93, model="suction"),
+            write_summary(tmp_path / "m2b", 0.0873, 0.149, 0.006, 0.40, 0.70, 0.97)]
+    p = run_script("runs_table.py", *runs, "--band", "--by", "model", "--csv", str(tmp_path / "t.csv"))
+    assert p.returncode == 0, p.stderr
+    assert "model = migration: band/outside liquid ratio: 0.65, sd 0.07071" in p.stdout
+    assert "model = suction: depletion [%]: 5, sd n/a" in p.stdout
+    assert list(read_csv(str(tmp_path / "t.csv"))["group_index"]) == [0, 1, 0]
