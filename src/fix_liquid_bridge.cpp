@@ -1353,10 +1353,12 @@ void FixLiquidBridge::suction_step(bool solve) {
   suction_pressure_ = P;
   // Every candidate contact takes V(P, s); the rest of the liquid waits as film.
   double local[3] = {0.0, 0.0, 0.0}, global[3];  // sum, formed, ruptured
-  for (Contact& c : step_contacts()) {  // all candidates: bridged or touching
+  std::vector<Contact>& contacts = step_contacts();
+  for (size_t k = 0; k < contacts.size(); ++k) {  // all candidates: bridged or touching
+    Contact& c = contacts[k];
     const double before = *c.volume;
     const bool candidate = before > 0.0 || c.gap < 0.0;
-    const double V = candidate ? suction_volume(c, P, nullptr) : 0.0;
+    const double V = !candidate ? 0.0 : trial_valid_ ? trial_volumes_[k] : suction_volume(c, P, nullptr);
     *c.volume = V;
     if (V > 0.0) {  // in reach until the next solve (with a skin's margin)
       const double s_c =
@@ -1404,26 +1406,37 @@ double FixLiquidBridge::solve_suction_pressure(double total) {
   MPI_Allreduce(rsum_local, rsum, 2, MPI_DOUBLE, MPI_SUM, world);
   if (rsum[1] == 0.0) return 0.0;
   const double scale = contact_->surface_tension() / (rsum[0] / rsum[1]);
+  const std::vector<Contact>& contacts = step_contacts();
+  trial_volumes_.resize(contacts.size());
   auto excess = [&](double x) {  // liquid held at x minus the total, and d/dx
     const double P = -scale * std::exp(x);
     double local[2] = {0.0, 0.0}, global[2];
-    for (const Contact& c : step_contacts()) {
-      if (!(*c.volume > 0.0 || c.gap < 0.0)) continue;  // (the list's rule, to round-off)
-      double dVdP = 0.0;
-      local[0] += c.ends() * suction_volume(c, P, &dVdP);
-      local[1] += c.ends() * dVdP;
+    for (size_t k = 0; k < contacts.size(); ++k) {
+      const Contact& c = contacts[k];
+      double V = 0.0, dVdP = 0.0;
+      if (*c.volume > 0.0 || c.gap < 0.0) {  // (the list's rule, to round-off)
+        V = suction_volume(c, P, &dVdP);
+        local[0] += c.ends() * V;
+        local[1] += c.ends() * dVdP;
+      }
+      trial_volumes_[k] = V;
     }
     MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, world);
     ++suction_evaluations_;
+    trial_x_ = x;
     return capillary::ValueAndSlope{global[0] - total, global[1] * P};  // dP/dx = P
   };
   const double x_min = std::log(1e-3), x_max = std::log(1e6);
   double x0 = suction_pressure_ < 0.0 ? std::log(-suction_pressure_ / scale) : std::log(10.0);
   x0 = std::min(std::max(x0, x_min), x_max);
   double x = x0;
+  trial_valid_ = false;
   switch (capillary::solve_suction_root(excess, x0, x_min, x_max, total, kSuctionTolerance, x)) {
     case capillary::BracketResult::Found:
     case capillary::BracketResult::HoldsLess:  // the rest waits as film
+      // the last pass ran at the root: its volumes are the ones to set (every rank
+      // evaluates the same x sequence, so all agree on this)
+      trial_valid_ = trial_x_ == x;
       return -scale * std::exp(x);
     case capillary::BracketResult::NoBridge: break;
   }
@@ -1530,7 +1543,7 @@ double FixLiquidBridge::memory_usage() {
          (events_.capacity() + weight_sums_.capacity() + formation_.capacity() +
           pressure_sums_.capacity() + new_count_.capacity() + bridge_sum_.capacity()) *
              sizeof(double) +
-         contacts_->list.capacity() * sizeof(Contact);
+         contacts_->list.capacity() * sizeof(Contact) + trial_volumes_.capacity() * sizeof(double);
 }
 
 void FixLiquidBridge::grow_arrays(int nmax) {

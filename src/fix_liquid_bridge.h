@@ -153,6 +153,11 @@ class FixLiquidBridge : public Fix {
   double ruptures_ = 0.0, formations_ = 0.0;
   double suction_pressure_ = 0.0;  // M1 Laplace pressure [Pa]
   long suction_evaluations_ = 0;   // M1: passes of the root find (LIQUID_FIX_STATS)
+  // M1: the volumes of the root find's last pass (at trial_x_), set at the
+  // root without another pass when that pass ran at it (trial_valid_).
+  std::vector<double> trial_volumes_;
+  double trial_x_ = 0.0;
+  bool trial_valid_ = false;
   int table_nodes_at_init_ = 0;    // Young-Laplace nodes built by init (LIQUID_FIX_STATS)
   // The balance (doc, "Conservation"): liquid given to created grains,
   // liquid of grains that left or were deleted, bridges LIGGGHTS dropped.
