@@ -317,6 +317,7 @@ class BinSettings:
     r_inner: float = CIRCULAR_R_INNER
     r_outer: float = CIRCULAR_R_OUTER
     rate_refine: int = 1
+    skip_steps: frozenset = frozenset()    # snapshots left out (e.g. off the dump grid)
 
 
 def refined(grid, n):
@@ -372,6 +373,28 @@ def make_grid(settings, box, first_cols=None):
                 uniform_edges(z_lo, z_hi, settings.bin_z, "--bin-height"), float(depth))
 
 
+def off_grid_steps(steps, first_step=None, every=None):
+    """Snapshots off a run's dump grid: the decks dump at multiples of `every` (run.json's
+    dump_every) and once at the shear's first step; a snapshot elsewhere (e.g. written at the
+    first step of a run continued from a restart file by an older deck) would stand for an
+    uneven share of the time in an equal-count window. Without `every`, the grid is the most
+    common spacing of the snapshots after the first, if at least three spacings agree."""
+    steps = sorted(set(int(s) for s in steps))
+    first = steps[0] if first_step is None else int(first_step)
+    if not every:
+        d = np.diff(steps[1:])
+        if len(d) < 3:
+            return []
+        values, counts = np.unique(d, return_counts=True)
+        if counts.max() < 3:
+            return []
+        every = int(values[np.argmax(counts)])
+        phase = next(s for s, dd in zip(steps[1:], np.append(d, 0)) if dd == every) % every
+    else:
+        every, phase = int(every), 0
+    return [s for s in steps if s != first and (s - phase) % every != 0]
+
+
 def bin_run(settings, atoms=None, bridges=None, bridge_records_out=None):
     """Bin atoms and/or bridges dumps; return (grid, list of WindowResult).
 
@@ -391,6 +414,8 @@ def bin_run(settings, atoms=None, bridges=None, bridge_records_out=None):
     refine = max(1, int(settings.rate_refine or 1))
 
     def want(step):
+        if step in settings.skip_steps:
+            return False
         if settings.windows is None:
             return True
         return any(in_window(step, w) for w in settings.windows)

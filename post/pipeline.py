@@ -315,9 +315,15 @@ def run_pipeline(args):
     summary["dt"] = dt
 
     # 1. binning (one read of the dumps: windows, per-snapshot bridge sums)
+    all_steps = dumpio.list_timesteps(atoms)
+    off = bin_liquid.off_grid_steps(all_steps, rs.get("first_shear_step"), rs.get("dump_every"))
+    if off:
+        notes.append("%d snapshot(s) off the run's dump grid left out (steps %s): a continued run's "
+                     "first step, not evenly spaced with the others" % (len(off), ", ".join(map(str, off))))
+    summary["skipped_snapshots"] = off
     windows = args.windows
     if args.initial_snapshot and not windows:
-        windows = initial_snapshot_windows(dumpio.list_timesteps(atoms), args.n_windows)
+        windows = initial_snapshot_windows([s for s in all_steps if s not in off], args.n_windows)
     ns = argparse.Namespace(
         geometry=st.geometry, bin_width_mm=args.bin_width_mm, bin_height_mm=args.bin_height_mm,
         a_range_mm=st.a_range, z_range_mm=st.z_range, depth_mm=None,
@@ -326,6 +332,7 @@ def run_pipeline(args):
         liquid_column=None, bridge_columns=args.bridge_columns, progress=args.progress,
         rate_refine=max(1, int(round(args.bin_width_mm / args.rate_bin_mm))))
     settings = bin_liquid.settings_from_args(ns)
+    settings.skip_steps = frozenset(off)
     bridge_recs = {}
     grid, results = bin_liquid.bin_run(settings, atoms, bridges, bridge_records_out=bridge_recs)
     if len(results) < 2:

@@ -20,7 +20,7 @@ add_test(NAME deck_split_bottom_linear
           --outdir ${CMAKE_CURRENT_BINARY_DIR}/split_bottom_linear
           --var ly_mm 9 --var height_mm 8 --var pour_time 0.2 --var press_time 0.6
           --var speed 0.1 --var disp 0.0015 --var ndumps 4 --var nvtk 2 --var nthermo 20
-          --var nrestart 2 --var preshear_disp 0.0005)
+          --var nrestart 3 --var preshear_disp 0.0005)
 
 # The same on model M1 (suction), from the packing the test above wrote.
 add_test(NAME deck_split_bottom_linear_suction
@@ -34,8 +34,10 @@ add_test(NAME deck_split_bottom_linear_suction
           --var ly_mm 9 --var height_mm 8 --var press_time 0.1 --var preshear_disp 0
           --var speed 0.1 --var disp 0.0015 --var ndumps 4 --var nvtk 2 --var nthermo 20)
 
-# Continue the first test's shear from its restart file shear.restart.1 (the
-# first one it wrote) up to the same end (-var from continue).
+# Continue the first test's shear from its restart file shear.restart.2 (the
+# second one it wrote, nrestart 3: at a step off the dump grid of ndumps 4) up
+# to the same end (-var from continue); the continued run writes no snapshot
+# at its first step.
 add_test(NAME deck_split_bottom_linear_continue
   COMMAND ${SYSTEM_PYTHON3} ${DECK_RUNNER}
           --exe $<TARGET_FILE:liggghts-liquid> --mpiexec ${MPIEXEC_EXECUTABLE} --np 2
@@ -44,7 +46,7 @@ add_test(NAME deck_split_bottom_linear_continue
           --outdir ${CMAKE_CURRENT_BINARY_DIR}/split_bottom_linear_continue
           --copy ${CMAKE_CURRENT_BINARY_DIR}/split_bottom_linear/shear_start.in
           --var from continue
-          --var restart_file ${CMAKE_CURRENT_BINARY_DIR}/split_bottom_linear/shear.restart.1
+          --var restart_file ${CMAKE_CURRENT_BINARY_DIR}/split_bottom_linear/shear.restart.2
           --var ly_mm 9 --var height_mm 8
           --var speed 0.1 --var disp 0.0015 --var ndumps 4 --var nvtk 2 --var nthermo 20
           --var nrestart 2 --var preshear_disp 0.0005 --min-thermo 2)

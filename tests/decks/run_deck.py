@@ -240,8 +240,15 @@ def main(argv=None):
         natoms = len(snaps[0].columns["id"])
         check(natoms > 0, "empty atoms dump")
         first = snaps[0]
-        check(first.timestep == steps[0],
-              f"first atoms dump at step {first.timestep}, shear run starts at {steps[0]}")
+        continued = variables.get("from") == "continue"
+        if not continued:
+            check(first.timestep == steps[0],
+                  f"first atoms dump at step {first.timestep}, shear run starts at {steps[0]}")
+        else:  # no snapshot at the restart's step: the dumps stay on the run's grid
+            every = rs.get("dump_every")
+            check(every and all(snap.timestep % every == 0 for snap in snaps),
+                  f"continued run (from step {steps[0]}): atoms dumps at steps "
+                  f"{[snap.timestep for snap in snaps]}, not all on the dump grid (dump_every {every})")
         total_dump = float(first.columns["c_liquid"].sum())
         rel = abs(total_dump - f1_start) / f1_start
         check(rel < 1e-8, f"sum of c_liquid {total_dump:.9e} != f_liquid[1] {f1_start:.9e} ({rel:.2e})")
@@ -249,17 +256,24 @@ def main(argv=None):
         check(len(bsnaps) == len(bridges), "a bridges dump did not parse")
         nbridges = [len(s.columns["c_br[6]"]) for s in bsnaps]
         check(min(nbridges) > 0, "a bridges dump has no rows")
-        check(f4_start == nbridges[0],
-              f"bridges dump rows {nbridges[0]} != f_liquid[4] {f4_start} at step {steps[0]}")
+        # the fix's counts at the first snapshot's step (a continued run: a thermo row there, if any)
+        at_first = [r for r in screen_rows if int(r[scol["Step"]]) == bsnaps[0].timestep] if continued \
+            else [screen_rows[0]]
+        if at_first:
+            f4_start = int(at_first[0][scol[thermo_name("f_liquid[4]")]])
+            check(f4_start == nbridges[0],
+                  f"bridges dump rows {nbridges[0]} != f_liquid[4] {f4_start} at step {bsnaps[0].timestep}")
         volumes = bsnaps[-1].columns["c_br[6]"]
         check(all(v > 0 and math.isfinite(v) for v in volumes), "bridge volumes must be > 0")
         # the dumped bridges hold the fix's bridge liquid (f_liquid[2]) at the shear's start:
         # the dump and the fix's bookkeeping agree in sum, to the dump's 6 digits (%g; one
         # missing bridge of thousands is a few 1e-4)
-        f2_start = screen_rows[0][scol[thermo_name("f_liquid[2]")]]
-        dumped = float(bsnaps[0].columns["c_br[6]"].sum())
-        check(abs(dumped - f2_start) <= 5e-6 * f2_start,
-              f"sum of dumped bridge volumes {dumped:.9e} != f_liquid[2] {f2_start:.9e} at step {steps[0]}")
+        if at_first:
+            f2_start = at_first[0][scol[thermo_name("f_liquid[2]")]]
+            dumped = float(bsnaps[0].columns["c_br[6]"].sum())
+            check(abs(dumped - f2_start) <= 5e-6 * f2_start,
+                  f"sum of dumped bridge volumes {dumped:.9e} != f_liquid[2] {f2_start:.9e} at step "
+                  f"{bsnaps[0].timestep}")
 
         # run.json: the rest of the deck's settings for the post-processing
         if variables.get("from") != "continue":  # a continued run starts at its restart's step

@@ -230,3 +230,16 @@ def test_refined_rate_keeps_the_peak_of_a_narrow_band(tmp_path):
     assert np.all(f["gamma_dot_coarse"][centre, 1] < 0.9 * exact[centre])  # 16 % low
     band = np.abs(grid.a_centres - xc) < 6e-3
     np.testing.assert_allclose(f["gamma_dot"][band, 1], exact[band], rtol=0.03)
+
+
+def test_off_grid_snapshots_are_found():
+    """A continued run's first step (495075, 636525) is off the dump grid (multiples of
+    353625, and the shear's first step 24439): found with run.json's dump_every and, without
+    it, from the most common spacing; a regular series has none."""
+    steps = [24439, 353625, 495075, 636525, 707250, 1060875, 1414500, 1768125]
+    assert bin_liquid.off_grid_steps(steps, 24439, 353625) == [495075, 636525]
+    assert bin_liquid.off_grid_steps(steps) == [495075, 636525]
+    regular = [24439] + [353625 * k for k in range(1, 8)]
+    assert bin_liquid.off_grid_steps(regular, 24439, 353625) == []
+    assert bin_liquid.off_grid_steps(regular) == []
+    assert bin_liquid.off_grid_steps([0, 10, 25]) == []  # too few spacings to tell a grid
