@@ -232,19 +232,40 @@ def parse_ranges(text, name):
 
 
 def trend(args):
-    """Band-to-outside ratios of bridge liquid and bridge number vs shear, per run (trend.csv)."""
+    """Band-to-outside ratios of bridge liquid and bridge number vs shear (trend.csv), per
+    run; runs given with the same LABEL are one group, drawn as the mean over them with a
+    band of one standard deviation (their snapshots must be at the same shear)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
-    for k, spec in enumerate(args.run):
+    groups = {}
+    for spec in args.run:
         if "=" not in spec:
             raise PostError("--run %r: expected LABEL=trend.csv" % spec)
         label, path = spec.split("=", 1)
         t = read_csv(path)
         require_columns(t, ["shear", "liquid_ratio", "bridge_ratio"], path)
+        groups.setdefault(label, []).append((path, t))
+    table = {}
+    for k, (label, runs) in enumerate(groups.items()):
+        shear = runs[0][1]["shear"]
+        for path, t in runs[1:]:
+            if len(t["shear"]) != len(shear) or not np.allclose(t["shear"], shear, rtol=1e-6, atol=1e-9):
+                raise PostError("%s: other snapshots than %s (the runs of group %r must share them)"
+                                % (path, runs[0][0], label))
         color = "C%d" % (3 if k == 0 else k - 1)
-        ax.plot(t["shear"], t["liquid_ratio"], "o-", ms=3, lw=1.4, color=color,
-                label="%s: bridge liquid" % label)
-        ax.plot(t["shear"], t["bridge_ratio"], "--", lw=1.2, color=color, label="%s: bridge number" % label)
+        n = " (%d runs)" % len(runs) if len(runs) > 1 else ""
+        for col, style, what in (("liquid_ratio", "o-", "bridge liquid"), ("bridge_ratio", "--", "bridge number")):
+            values = np.array([t[col] for _, t in runs])
+            mean = values.mean(axis=0)
+            ax.plot(shear, mean, style, ms=3, lw=1.4 if style == "o-" else 1.2, color=color,
+                    label="%s: %s%s" % (label, what, n))
+            if len(runs) > 1:
+                sd = values.std(axis=0, ddof=1)
+                ax.fill_between(shear, mean - sd, mean + sd, color=color, alpha=0.15 if style == "o-" else 0.07,
+                                lw=0)
+                table["%s %s sd" % (label, col)] = sd
+            table["%s %s" % (label, col)] = mean
+        table.setdefault("shear", shear)
     ax.axhline(1.0, color="0.6", lw=0.8)
     ax.set_xlabel(args.shear_label)
     ax.set_ylabel("band / outside (per volume)")
@@ -252,6 +273,11 @@ def trend(args):
     ax.legend(fontsize=8)
     fig.savefig(args.out, dpi=args.dpi)
     plt.close(fig)
+    if args.csv:
+        if len({len(v) for v in table.values()}) > 1:
+            raise PostError("trend --csv: the groups have other snapshots (no common table)")
+        write_csv(args.csv, {"shear": table.pop("shear"), **table})
+    return table
 
 
 # ----------------------------------------------------------- rate ---
@@ -610,9 +636,11 @@ def build_parser():
     ft = sub.add_parser("trend", formatter_class=fmt,
                         help="band/outside ratios of bridge liquid and number vs shear")
     ft.add_argument("--run", action="append", required=True, metavar="LABEL=CSV",
-                    help="one run's trend.csv (pipeline); repeat: e.g. M2=... M1=...")
+                    help="one run's trend.csv (pipeline); repeat: e.g. M2=... M1=...; runs with the same "
+                         "LABEL are drawn as their mean with a band of one standard deviation")
     ft.add_argument("--shear-label", default="shear", help="x axis label, with its unit")
     ft.add_argument("--title", help="figure title")
+    ft.add_argument("--csv", help="also write the drawn curves (means and sds) as CSV")
 
     fc = sub.add_parser("cost", formatter_class=fmt, help="cost profile of a continuum fit")
     fc.add_argument("--profile", action="append", required=True, metavar="LABEL=CSV",

@@ -210,3 +210,28 @@ def test_fig3_draws_the_continuum_prediction(tmp_path):
     np.testing.assert_allclose(read_csv(str(csv))["content_prediction"], [0.010, 0.006, 0.010], rtol=1e-9)
     p = run_script("figures.py", "fig3", "--m2", sim, "--prediction", bad, "--out", out)
     assert p.returncode != 0 and "another radial grid" in p.stderr
+
+
+def test_trend_groups_runs_of_one_label(tmp_path):
+    """Runs under one LABEL: the mean and the standard deviation over them (by hand), one
+    curve per group; runs of a group at other snapshots are an error."""
+    sh = np.array([0.0, 0.5, 1.0])
+    paths = []
+    for k, (lq, br) in enumerate((([1.0, 0.8, 0.6], [1.0, 1.1, 1.2]), ([1.0, 0.6, 0.4], [1.0, 0.9, 1.0]))):
+        paths.append(str(tmp_path / ("t%d.csv" % k)))
+        write_csv(paths[-1], {"shear": sh, "liquid_ratio": np.array(lq), "bridge_ratio": np.array(br)})
+    ring = str(tmp_path / "ring.csv")
+    write_csv(ring, {"shear": sh, "liquid_ratio": np.array([1.0, 0.9, 0.9]), "bridge_ratio": np.ones(3)})
+    out, csv = tmp_path / "trend.png", tmp_path / "trend.csv"
+    p = run_script("figures.py", "trend", "--run", "ring=" + ring, "--run", "sector=" + paths[0],
+                   "--run", "sector=" + paths[1], "--out", out, "--csv", csv)
+    assert p.returncode == 0, p.stderr
+    t = read_csv(str(csv))
+    np.testing.assert_allclose(t["sector liquid_ratio"], [1.0, 0.7, 0.5])
+    np.testing.assert_allclose(t["sector liquid_ratio sd"], [0.0, 0.2 / math.sqrt(2), 0.2 / math.sqrt(2)])
+    np.testing.assert_allclose(t["ring liquid_ratio"], [1.0, 0.9, 0.9])
+    assert "ring liquid_ratio sd" not in t
+    other = str(tmp_path / "other.csv")
+    write_csv(other, {"shear": sh * 2, "liquid_ratio": np.ones(3), "bridge_ratio": np.ones(3)})
+    p = run_script("figures.py", "trend", "--run", "sector=" + paths[0], "--run", "sector=" + other, "--out", out)
+    assert p.returncode != 0 and "other snapshots" in p.stderr
