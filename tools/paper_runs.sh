@@ -8,8 +8,9 @@
 #                                             fast setting P = 900 Pa, V = 0.09 m/s (~1.2 h
 #                                             on 2 cores); then post/pipeline.py
 #   tools/paper_runs.sh linear-seeds OUT [N] [DISP]
-#                                             N (3) independent linear runs (packing seeds
-#                                             1..N), one after the other, each post-processed;
+#                                             N (3) independent linear runs (radius and
+#                                             insertion seeds of $LINEAR_SEEDS), one after the
+#                                             other, each post-processed;
 #                                             then C of each definition with its scatter
 #                                             (post/runs_table.py)
 #   tools/paper_runs.sh stiffness OUT [DISP]  the linear cell at Young's moduli $YOUNGS
@@ -43,13 +44,13 @@
 # empty: none) stops the circular runs after that time (timeout), keeping their
 # dumps; YOUNGS (stiffness sweep); RATE_DE (0.03 0.1 0.3 1 3 10 30 100) and
 # RATE_CHECK_DE (1), RATE_CHECK_SPEED (0.045 m/s) for the rate sweep; SECTOR_SEEDS
-# (seed:ins_seed pairs), SECTOR_JOBS, SECTOR_C and SECTOR_POST_OPTS (more pipeline options,
+# and LINEAR_SEEDS (seed:ins_seed pairs), SECTOR_JOBS, SECTOR_C and SECTOR_POST_OPTS (more pipeline options,
 # e.g. --n-windows 3 for an unfinished run) for the sector; a run folder that
 # already has a final restart is not run again (delete it to rerun).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
-usage() { sed -n '2,46p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,49p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [ $# -ge 2 ] || usage
 WHAT="$1"; OUT="$2"
 mkdir -p "$OUT"
@@ -66,6 +67,9 @@ CIRC_VARS=(-var r_in_mm 10 -var r_slit_mm 20 -var r_out_mm 32 -var height_mm 5
 # The paper's sector at the fast setting (doc/fix_wedge_periodic.md, "The paper's runs").
 SECTOR_VARS=(-var youngs 1e6 -var period 37.5 -var ndumps 16 -var nvtk 2 -var nthermo 400 -var nrestart 80)
 SECTOR_SEEDS="${SECTOR_SEEDS:-15485863:67867967 32452843:86028121 49979687:104395301}"
+# Independent linear runs: prime seed pairs (radii : insertion), none the
+# README run's 15485863 : 67867967 nor a seed the decks' templates use.
+LINEAR_SEEDS="${LINEAR_SEEDS:-86028121:104395301 122949823:141650939 160481183:179424673}"
 # Pipeline options of the linear cell (the rest from run.json).
 LINEAR_POST=(--z-range-mm 0:19 --bin-height-mm 2 --n-windows 5)
 
@@ -243,9 +247,11 @@ case "$WHAT" in
     post_linear_dir "$OUT/linear_m2" ;;
   linear-seeds)
     dirs=()
-    for k in $(seq 1 "${3:-3}"); do
+    k=0
+    for pair in $LINEAR_SEEDS; do
+      k=$((k + 1)); [ "$k" -le "${3:-3}" ] || break
       d="$OUT/seed$k"; mkdir -p "$d"
-      run_linear "$d" "${4:-8}" -var seed "$((15485863 + 7919 * k))"
+      run_linear "$d" "${4:-8}" -var seed "${pair%%:*}" -var ins_seed "${pair##*:}"
       post_linear_dir "$d"
       dirs+=("$d")
     done
