@@ -381,18 +381,24 @@ def off_grid_steps(steps, first_step=None, every=None):
     common spacing of the snapshots after the first, if at least three spacings agree."""
     steps = sorted(set(int(s) for s in steps))
     first = steps[0] if first_step is None else int(first_step)
-    if not every:
-        d = np.diff(steps[1:])
-        if len(d) < 3:
-            return []
-        values, counts = np.unique(d, return_counts=True)
-        if counts.max() < 3:
-            return []
-        every = int(values[np.argmax(counts)])
-        phase = next(s for s, dd in zip(steps[1:], np.append(d, 0)) if dd == every) % every
-    else:
-        every, phase = int(every), 0
-    return [s for s in steps if s != first and (s - phase) % every != 0]
+    if every:
+        return [s for s in steps if s != first and s % int(every) != 0]
+    d = np.diff(steps[1:])
+    if len(d) < 3:
+        return []
+    # the most common spacing, to 1 % (spacings rounded from an even split differ by a step)
+    tol = lambda e: max(1.0, 0.01 * e)  # noqa: E731
+    counts = [int(np.sum(np.abs(d - e) <= tol(e))) for e in d]
+    if max(counts) < 3:
+        return []
+    every = float(np.median(d[np.abs(d - d[int(np.argmax(counts))]) <= tol(d[int(np.argmax(counts))])]))
+    start = steps[1 + next(k for k, e in enumerate(d) if abs(e - every) <= tol(every))]
+    off = []
+    for s in steps:
+        r = (s - start) / every
+        if s != first and abs(r - round(r)) * every > tol(every):
+            off.append(s)
+    return off
 
 
 def bin_run(settings, atoms=None, bridges=None, bridge_records_out=None):

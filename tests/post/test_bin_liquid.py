@@ -243,3 +243,7 @@ def test_off_grid_snapshots_are_found():
     assert bin_liquid.off_grid_steps(regular, 24439, 353625) == []
     assert bin_liquid.off_grid_steps(regular) == []
     assert bin_liquid.off_grid_steps([0, 10, 25]) == []  # too few spacings to tell a grid
+    # an even split rounded to steps (spacings 8333 and 8334) is a grid
+    even = [int(v) for v in np.rint(np.linspace(0, 100000, 13))]
+    assert bin_liquid.off_grid_steps(even) == []
+    assert bin_liquid.off_grid_steps(sorted(even + [54321])) == [54321]
