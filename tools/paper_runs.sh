@@ -30,7 +30,7 @@
 #                                             M2 for each seed pair of $SECTOR_SEEDS (3) and M1 (the
 #                                             first pair), TURNS (8) turns at the fast setting
 #                                             (E = 1 MPa, 37.5 s per turn), $SECTOR_JOBS (2) runs at
-#                                             a time on one rank each (about 6 h each on a free
+#                                             a time on one rank each (about 3.3 h each on a free
 #                                             core); a run with restart files goes on from the
 #                                             newer one; then post-sector
 #   tools/paper_runs.sh post-linear OUT       post-processing only (also of an unfinished run:
