@@ -12,6 +12,9 @@ fit [mm], the depletion [%], the band/outside ratios of liquid and of bridge num
 last window), with the mean and scatter per group: e.g. a full ring against sectors of it,
 --by sector_angle.
 
+--extrapolate-rigid fits C linear in P/E (run.json's pressure over youngs) through the runs
+(a stiffness sweep) and prints C at P/E -> 0, rigid grains, with its standard error.
+
 Example: runs_table.py out/seed1/linear_m2 out/seed2/linear_m2 out/seed3/linear_m2
 """
 
@@ -54,6 +57,9 @@ def main(argv=None):
     p.add_argument("--csv", help="also write the table as CSV")
     p.add_argument("--by", help="group by this run.json key (e.g. youngs) instead of one group")
     p.add_argument("--band", action="store_true", help="the shear band and band/outside ratios instead of C")
+    p.add_argument("--extrapolate-rigid", action="store_true",
+                   help="also fit C linear in P/E (run.json's pressure / youngs) over the runs and give C at "
+                        "P/E -> 0 (rigid grains) with its standard error")
     args = p.parse_args(argv)
     if args.band:
         return band_table(args)
@@ -86,11 +92,58 @@ def main(argv=None):
             m, sd, se = stats([r[col] for r in sel])
             print("%s%s: %s mm^2, sd %s, standard error %s over %d run(s)"
                   % ("" if g is None else "%s = %s: " % (args.by, g), label, fmt(m), fmt(sd), fmt(se), len(sel)))
+    if args.extrapolate_rigid:
+        rigid_extrapolation(rows, [load(r) for r in args.runs])
     if args.csv:
         write_csv(args.csv, {k: np.array([np.nan if r[k] is None else r[k] for r in rows], dtype=float)
                              for k in ("C_liquid", "C_qb", "res_liquid", "res_qb", "depletion", "bridges_first",
                                        "bridges_last")})
     return 0
+
+
+def run_setting(summary, key):
+    """run.json's `key` for this run, or None."""
+    rs = summary.get("run_settings")
+    return json.load(open(rs)).get(key) if rs and os.path.exists(rs) else None
+
+
+def linear_fit(x, y):
+    """Least squares y = c0 + a x: (c0, se of c0, a, se of a); the standard errors from the
+    residual scatter (NaN with fewer than 3 points)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    n = len(x)
+    if n < 2 or np.ptp(x) == 0:
+        raise PostError("a fit in P/E needs at least 2 runs at different P/E")
+    xm = x.mean()
+    sxx = float(np.sum((x - xm) ** 2))
+    a = float(np.sum((x - xm) * (y - y.mean())) / sxx)
+    c0 = float(y.mean() - a * xm)
+    if n < 3:
+        return c0, math.nan, a, math.nan
+    s2 = float(np.sum((y - c0 - a * x) ** 2)) / (n - 2)
+    return c0, math.sqrt(s2 * (1.0 / n + xm * xm / sxx)), a, math.sqrt(s2 / sxx)
+
+
+def rigid_extrapolation(rows, summaries):
+    """C at P/E -> 0 for both definitions, from a straight line in P/E through the runs."""
+    pe = []
+    for s in summaries:
+        P, E = run_setting(s, "pressure"), run_setting(s, "youngs")
+        pe.append(float(P) / float(E) if P is not None and E else math.nan)
+    out = {}
+    for col, label in (("C_liquid", "C fitted to the bridge liquid per volume"), ("C_qb", "C fitted to Q_b")):
+        pts = [(x, r[col]) for x, r in zip(pe, rows) if math.isfinite(x) and r[col] is not None]
+        if len(pts) < 2:
+            print("%s at P/E -> 0: n/a (needs 2 runs with run.json pressure and youngs)" % label)
+            continue
+        xs, ys = zip(*pts)
+        c0, se, a, se_a = linear_fit(xs, ys)
+        fmt = lambda v: ("%.4g" % v) if math.isfinite(v) else "n/a"  # noqa: E731
+        print("%s at P/E -> 0 (rigid grains; linear in P/E over %d runs, P/E %.3g..%.3g): %s mm^2, "
+              "standard error %s; slope %s mm^2 per unit P/E (se %s)"
+              % (label, len(pts), min(xs), max(xs), fmt(c0), fmt(se), fmt(a), fmt(se_a)))
+        out[col] = {"C0_mm2": c0, "se_mm2": se, "slope_mm2": a, "slope_se_mm2": se_a, "runs": len(pts)}
+    return out
 
 
 def group_key(summary, key):

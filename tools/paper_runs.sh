@@ -270,7 +270,7 @@ case "$WHAT" in
       post_linear_dir "$d"
       dirs+=("$d")
     done
-    "$PY" "$REPO_ROOT/post/runs_table.py" "${dirs[@]}" --by youngs --csv "$OUT/stiffness.csv" \
+    "$PY" "$REPO_ROOT/post/runs_table.py" "${dirs[@]}" --by youngs --extrapolate-rigid --csv "$OUT/stiffness.csv" \
       | tee "$OUT/stiffness.txt" ;;
   circular)
     log "reduced circular ring, M2 and M1, ${3:-3} turns, in $OUT/circular_m{2,1}"

@@ -56,3 +56,28 @@ def test_band_table_by_a_word_key(tmp_path):
     assert "model = migration: band/outside liquid ratio: 0.65, sd 0.07071" in p.stdout
     assert "model = suction: depletion [%]: 5, sd n/a" in p.stdout
     assert list(read_csv(str(tmp_path / "t.csv"))["group_index"]) == [0, 1, 0]
+
+
+def test_rigid_extrapolation_is_the_intercept_in_p_over_e(tmp_path):
+    """C linear in P/E through runs at P = 900 Pa and E = 3e6, 1e7, 3e7 (and one at P = 100 Pa,
+    E = 3e6): the intercept and its standard error are numpy's least squares ones; with
+    C exactly linear the intercept is exact."""
+    import numpy as np
+    pe, cs = [], []
+    runs = []
+    for k, (P, E, c) in enumerate(((900, 3e6, 0.16), (900, 1e7, 0.12), (900, 3e7, 0.105), (100, 3e6, 0.118))):
+        d = tmp_path / ("r%d" % k)
+        runs.append(write_summary(d, 0.0873, 0.025, 0.006, 0.5, 0.5, 0.9, c_liquid=c, c_qb=0.05 + 100 * P / E))
+        rj = json.loads((d / "run.json").read_text())
+        rj.update(pressure=P, youngs=E)
+        (d / "run.json").write_text(json.dumps(rj))
+        pe.append(P / E)
+        cs.append(c)
+    out = run_script("runs_table.py", *runs, "--extrapolate-rigid").stdout
+    (a, c0), cov = np.polyfit(pe, cs, 1, cov="unscaled")
+    res = np.array(cs) - (c0 + a * np.array(pe))
+    se = math.sqrt(cov[1, 1] * np.sum(res ** 2) / (len(pe) - 2))
+    assert ("C fitted to the bridge liquid per volume at P/E -> 0 (rigid grains; linear in P/E over 4 runs, "
+            "P/E 3e-05..0.0003): %.4g mm^2, standard error %.4g" % (c0, se)) in out
+    assert "C fitted to Q_b at P/E -> 0 (rigid grains; linear in P/E over 4 runs, P/E 3e-05..0.0003): 0.05 mm^2" \
+        in out
