@@ -1386,10 +1386,11 @@ void FixLiquidBridge::suction_step(bool solve) {
 // V(P, s) of a contact for model M1, and (if asked) dV/dP at fixed gap, 0
 // where there is no bridge.
 double FixLiquidBridge::suction_volume(const Contact& c, double pressure,
-                                       double* dvolume_dpressure) {
+                                       double* dvolume_dpressure,
+                                       capillary::LaplaceTable::VolumeScan* scan) {
   // the slope from the table's interpolant (capillary/laplace_table.h)
   return contact_->volume_at_pressure(atom->type[c.i], atom->type[c.j], atom->radius[c.i],
-                                      atom->radius[c.j], pressure, c.gap, dvolume_dpressure);
+                                      atom->radius[c.j], pressure, c.gap, dvolume_dpressure, scan);
 }
 
 // Root of sum_i V(P, s_i) = total in x = ln(-P / (gamma/<R>)), the volumes
@@ -1408,6 +1409,9 @@ double FixLiquidBridge::solve_suction_pressure(double total) {
   const double scale = contact_->surface_tension() / (rsum[0] / rsum[1]);
   const std::vector<Contact>& contacts = step_contacts();
   trial_volumes_.resize(contacts.size());
+  // the gaps hold still during the solve: each bridge's volume scan is kept
+  // from pass to pass (LaplaceTable::VolumeScan, the same volumes bit for bit)
+  trial_scans_.assign(contacts.size(), capillary::LaplaceTable::VolumeScan{});
   auto excess = [&](double x) {  // liquid held at x minus the total, and d/dx
     const double P = -scale * std::exp(x);
     double local[2] = {0.0, 0.0}, global[2];
@@ -1415,7 +1419,7 @@ double FixLiquidBridge::solve_suction_pressure(double total) {
       const Contact& c = contacts[k];
       double V = 0.0, dVdP = 0.0;
       if (*c.volume > 0.0 || c.gap < 0.0) {  // (the list's rule, to round-off)
-        V = suction_volume(c, P, &dVdP);
+        V = suction_volume(c, P, &dVdP, &trial_scans_[k]);
         local[0] += c.ends() * V;
         local[1] += c.ends() * dVdP;
       }
@@ -1543,7 +1547,8 @@ double FixLiquidBridge::memory_usage() {
          (events_.capacity() + weight_sums_.capacity() + formation_.capacity() +
           pressure_sums_.capacity() + new_count_.capacity() + bridge_sum_.capacity()) *
              sizeof(double) +
-         contacts_->list.capacity() * sizeof(Contact) + trial_volumes_.capacity() * sizeof(double);
+         contacts_->list.capacity() * sizeof(Contact) + trial_volumes_.capacity() * sizeof(double) +
+         trial_scans_.capacity() * sizeof(capillary::LaplaceTable::VolumeScan);
 }
 
 void FixLiquidBridge::grow_arrays(int nmax) {

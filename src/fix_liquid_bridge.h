@@ -156,6 +156,7 @@ class FixLiquidBridge : public Fix {
   // M1: the volumes of the root find's last pass (at trial_x_), set at the
   // root without another pass when that pass ran at it (trial_valid_).
   std::vector<double> trial_volumes_;
+  std::vector<capillary::LaplaceTable::VolumeScan> trial_scans_;  // per contact, one solve
   double trial_x_ = 0.0;
   bool trial_valid_ = false;
   int table_nodes_at_init_ = 0;    // Young-Laplace nodes built by init (LIQUID_FIX_STATS)
@@ -240,7 +241,8 @@ class FixLiquidBridge : public Fix {
   void check_pair_contacts();
   void collect_step_contacts();
   double bridge_pressure(Contact& c);
-  double suction_volume(const Contact& c, double pressure, double* dvolume_dpressure);
+  double suction_volume(const Contact& c, double pressure, double* dvolume_dpressure,
+                        capillary::LaplaceTable::VolumeScan* scan = nullptr);
 
   template <typename F>
   void for_each_contact(F&& visit, bool all_pairs = false);

@@ -107,10 +107,13 @@ class LiquidBridgeContact {
   /// Volume of the bridge with Laplace pressure P at gap s (model M1), and
   /// if dvolume_dpressure is given dV/dP at fixed gap (0 where V = 0);
   /// LaplaceTable::volume.
+  /// `scan` (optional): the bridge's capillary::LaplaceTable::VolumeScan, kept
+  /// between calls at the same gap (the passes of one pressure solve).
   double volume_at_pressure(int itype, int jtype, double Ri, double Rj, double pressure,
-                            double gap, double* dvolume_dpressure = nullptr) const {
+                            double gap, double* dvolume_dpressure = nullptr,
+                            capillary::LaplaceTable::VolumeScan* scan = nullptr) const {
     return table(itype, jtype).volume(params(itype, jtype, Ri, Rj), pressure,
-                                      gap < 0.0 ? 0.0 : gap, dvolume_dpressure);
+                                      gap < 0.0 ? 0.0 : gap, dvolume_dpressure, scan);
   }
 
   /// Builds the Young-Laplace table nodes for every radius ratio of grains

@@ -828,6 +828,11 @@ LaplaceTable::GapSlice LaplaceTable::slice(const BridgeParams& p, double separat
 
 double LaplaceTable::volume(const BridgeParams& p, double pressure, double separation,
                             double* dvolume_dpressure) const {
+  return volume(p, pressure, separation, dvolume_dpressure, nullptr);
+}
+
+double LaplaceTable::volume(const BridgeParams& p, double pressure, double separation,
+                            double* dvolume_dpressure, VolumeScan* scan) const {
   // In L = ln(V / R^3) over the validity range [ln kMinVolume, ln kMaxVolume]
   // at fixed gap s: the largest L with P(L) = pressure. The lower end is the
   // smallest volume that still exists at gap s (s_max(L) = s) if that lies
@@ -854,10 +859,34 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
     return V;
   };
   const bool rows_cover_top = kTopRow < g.rows();  // (else the top is an extrapolation)
+  const int first_row = std::min(kTopRow, g.rows()) - 1;  // the scan's first row below the top
   double hi = L_top, f_hi = 0.0, d_hi = 0.0;
-  if (!excess(L_top, rows_cover_top ? kTopRow : -1, &f_hi, &d_hi))
-    return 0.0;  // no bridge at this gap in the range
-  if (f_hi == 0.0) return result(L_top, d_hi);
+  int start = first_row;
+  // What the scan learns for `scan` (VolumeScan): P over the rows passed, a turn there.
+  bool record = scan != nullptr, turn_above = false;
+  double p_min = 0.0, p_max = 0.0;
+  auto passed = [&](double f) {  // a row the scan went past (its f; P = f + target)
+    const double P = f + pressure;
+    p_min = std::min(p_min, P);
+    p_max = std::max(p_max, P);
+  };
+  const double margin = scan && scan->valid ? 1e-12 * std::max(std::fabs(scan->p_min), std::fabs(scan->p_max))
+                                            : 0.0;
+  if (scan && scan->valid && (pressure < scan->p_min - margin || pressure > scan->p_max + margin)) {
+    // Every row above scan->row lies on one side of this target and no cell
+    // there turns: the scan from the top would pass them all. Start at it.
+    start = scan->row - 1;
+    hi = g.row_L(scan->row);
+    if (!excess(hi, scan->row, &f_hi, &d_hi)) return 0.0;  // (cannot happen: it held a bridge)
+    if (f_hi == 0.0) return result(hi, d_hi);
+    record = false;  // (what the scan knows stays valid)
+  } else {
+    if (scan) scan->valid = false;
+    if (!excess(L_top, rows_cover_top ? kTopRow : -1, &f_hi, &d_hi))
+      return 0.0;  // no bridge at this gap in the range
+    if (f_hi == 0.0) return result(L_top, d_hi);
+    p_min = p_max = f_hi + pressure;
+  }
   // Smallest L with s_max(L) > s in (a, b), s_max(a) <= s < s_max(b): Newton
   // on the monotone s_max(L), bracketed.
   auto rupture_volume = [&](double a, double b) {
@@ -876,7 +905,8 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
   };
   double lo = 0.0, f_lo = 0.0, d_lo = 0.0;
   bool bracketed = false;
-  for (int i = std::min(kTopRow, g.rows()) - 1; i >= kBottomRow - 1 && !bracketed; --i) {
+  int bracket_row = -1;  // the lower row of the root cell, if a regular row
+  for (int i = start; i >= kBottomRow - 1 && !bracketed; --i) {
     // Lower end of this step: row i, or the bottom of the range, or where
     // the bridge ruptures at gap s.
     bool last = i < kBottomRow;
@@ -891,6 +921,7 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
     if ((f_lo < 0.0) != (f_hi < 0.0)) {
       lo = L;
       bracketed = true;
+      if (!last) bracket_row = i;
       break;
     }
     // Same sign at both ends, but P(L) turns inside the cell (the slopes
@@ -925,15 +956,26 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
         f_lo = f_m;
         d_lo = d_m;
         bracketed = true;
+        if (!last) bracket_row = i;
         break;
       }
+      turn_above = true;  // a turn the next target may cross: no shortcut past it
     }
     if (last) break;
     hi = L;
     f_hi = f_lo;
     d_hi = d_lo;
+    passed(f_hi);
   }
   if (!bracketed) return 0.0;
+  // Keep what the next target can use: the root cell's upper row (below the
+  // scan's first row, or there is nothing to skip) and P over the rows above.
+  if (record && !turn_above && bracket_row >= 0 && bracket_row + 1 < first_row) {
+    scan->valid = true;
+    scan->row = bracket_row + 1;
+    scan->p_min = p_min;
+    scan->p_max = p_max;
+  }
   // Root in [lo, hi] (f(lo), f(hi) of opposite signs): Newton from the
   // secant point, safeguarded by bisection; once a step is below 1e-8 in
   // ln V it is the last (quadratic convergence: the error after it is ~1e-16).

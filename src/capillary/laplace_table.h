@@ -48,6 +48,19 @@ class LaplaceTable {
   /// at that gap within the table's volume range. If dvolume_dpressure is
   /// given, it receives dV/dP [m^3/Pa] at fixed gap of the returned branch
   /// (the analytic derivative of the interpolant), 0 where V = 0.
+  /// What a call of volume() learnt about one bridge's gap slice that does
+  /// not depend on the target pressure: the cell of its root and the range
+  /// of P over the grid rows above it. A later call for the same bridge at
+  /// the same gap (M1's root-find passes) with a target outside that range
+  /// starts its scan at that cell: the same result, bit for bit, without
+  /// the rows above. `valid` false: scan from the top (and fill it).
+  struct VolumeScan {
+    bool valid = false;
+    int row = 0;                 // the root cell's upper row
+    double p_min = 0.0, p_max = 0.0;
+  };
+  double volume(const BridgeParams& p, double pressure, double separation,
+                double* dvolume_dpressure, VolumeScan* scan) const;
   double volume(const BridgeParams& p, double pressure, double separation,
                 double* dvolume_dpressure = nullptr) const;
 

@@ -265,6 +265,42 @@ TEST(LaplaceTableTest, VolumeAgreesWithScanAndDerivativeWithDifferences) {
               found, missed_by_scan, none, worst_V, worst_d);
 }
 
+// M1's passes at one gap: a VolumeScan kept from call to call gives what the
+// plain call gives, bit for bit (V and dV/dP), for targets near the first
+// (the shortcut) and far from it (across rows: a full scan), and the
+// shortcut is taken where it can be.
+TEST(LaplaceTableTest, VolumeScanGivesThePlainResultBitForBit) {
+  std::mt19937 rng(21u);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double l0 = std::log(LaplaceTable::kMinVolume), l1 = std::log(LaplaceTable::kMaxVolume);
+  int shortcuts = 0, calls = 0;
+  for (double theta : {0.0, 30.0 * kDeg}) {
+    const LaplaceTable& table = LaplaceTable::for_contact_angle(theta);
+    for (int n = 0; n < 200; ++n) {
+      const double r = 1.0 + 0.3 * uniform(rng);
+      const BridgeParams p{0.9e-3, 0.9e-3 * r, theta, 0.05};
+      const double R = effective_radius(p.R1, p.R2);
+      const double V0 = std::exp(l0 + (l1 - l0) * (0.2 + 0.6 * uniform(rng))) * R * R * R;
+      const double s = 0.9 * uniform(rng) * table.max_separation(p, V0);
+      const double P0 = table.pressure(p, V0, s);
+      LaplaceTable::VolumeScan scan;
+      // a root find's sequence: close steps, then a far one, then close again
+      for (double rel : {0.0, 1e-3, -2e-4, 1e-7, 0.5, -1e-6, 2.0, 1e-9}) {
+        const double P = P0 * (1.0 + rel);
+        const bool could_skip = scan.valid;
+        double d_plain = -1.0, d_scan = -2.0;
+        const double v_plain = table.volume(p, P, s, &d_plain);
+        const double v_scan = table.volume(p, P, s, &d_scan, &scan);
+        EXPECT_EQ(v_plain, v_scan) << "theta " << theta << " n " << n << " rel " << rel;
+        EXPECT_EQ(d_plain, d_scan) << "theta " << theta << " n " << n << " rel " << rel;
+        ++calls;
+        shortcuts += could_skip && scan.valid;
+      }
+    }
+  }
+  EXPECT_GT(shortcuts, calls / 3) << "the shortcut is rarely possible: " << shortcuts << " of " << calls;
+}
+
 TEST(LaplaceTableTest, VolumeDerivativeAtTheEnds) {
   const LaplaceTable& table = LaplaceTable::for_contact_angle(0.0);
   const BridgeParams p{1e-3, 1e-3, 0.0, 0.05};
