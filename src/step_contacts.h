@@ -53,11 +53,14 @@ class StepContacts {
     recording_ = groupbit_ != 0 && mask != nullptr;
   }
   /// A pair the pair loop visits: kept if it touches or holds a bridge,
-  /// both grains in the group (the fix's own selection).
-  void record(int i, int j, double* volume, const double d[3], double rsq, double radsum) {
-    if (!recording_ || !(mask_[i] & groupbit_) || !(mask_[j] & groupbit_)) return;
-    if (!(*volume > 0.0) && rsq >= radsum * radsum) return;
+  /// both grains in the group (the fix's own selection). Returns the entry
+  /// (its r and n for the caller's force), or nullptr if the pair is not kept.
+  const StepContact* record(int i, int j, double* volume, const double d[3], double rsq,
+                            double radsum) {
+    if (!recording_ || !(mask_[i] & groupbit_) || !(mask_[j] & groupbit_)) return nullptr;
+    if (!(*volume > 0.0) && rsq >= radsum * radsum) return nullptr;
     list.emplace_back(i, j, j < nlocal_, volume, d, rsq, radsum);
+    return &list.back();
   }
   /// True if the list is the pair loop's of timestep `step`.
   bool filled_by_pair_loop(long long step) const { return recording_ && pass_step_ == step; }
