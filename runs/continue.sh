@@ -22,6 +22,8 @@ mkdir -p "$d/.decks"; cp -r "$repo/input_scripts" "$repo/tools" "$d/.decks/"
 r=$(ls -t "$d"/shear.restart.[12] | head -1)
 cd "$d/.decks"
 export OMPI_ALLOW_RUN_AS_ROOT="${OMPI_ALLOW_RUN_AS_ROOT:-1}" OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="${OMPI_ALLOW_RUN_AS_ROOT_CONFIRM:-1}"
+# unbound (tools/common.sh setup_mpi_env): two runs side by side use both cores
+export OMPI_MCA_hwloc_base_binding_policy="${OMPI_MCA_hwloc_base_binding_policy:-none}"
 # shellcheck disable=SC2086
 exec mpirun -np 1 "$repo/build/liggghts-liquid" -in "input_scripts/$DECK" -log none \
   -var outdir "$d" $VARS -var python /usr/bin/python3 \

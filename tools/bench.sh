@@ -66,6 +66,9 @@ if [ -z "$exe" ] || [ "$percontact" = 1 ]; then
 else
   setup_mpi_env
 fi
+# one mpirun at a time here: ranks bound to cores, Open MPI's default, as in
+# the recorded results (setup_mpi_env unbinds them for runs side by side)
+export OMPI_MCA_hwloc_base_binding_policy=core
 exe=${exe:-$BUILD_DIR/liggghts-liquid}
 exe=$(readlink -f "$exe")
 dry_exe=${dry_exe:-$(command -v liggghts || true)}

@@ -54,6 +54,12 @@ setup_mpi_env() {
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
   export OMPI_MCA_rmaps_base_oversubscribe=1
   export OMPI_MCA_btl_vader_single_copy_mechanism=none
+  # No binding of ranks to cores: Open MPI binds every mpirun's rank 0 to
+  # core 0, so two single-rank runs started side by side (paper_runs.sh,
+  # ctest -j, a run next to the tests) would share one core and leave the
+  # other idle (seen: two sector runs at 47 % of a core each). The kernel
+  # spreads unbound processes over the cores.
+  export OMPI_MCA_hwloc_base_binding_policy="${OMPI_MCA_hwloc_base_binding_policy:-none}"
 }
 
 configure_and_build() {

@@ -346,6 +346,24 @@ def test_paper_sector_deck_smoke(tmp_path):
     turns = (rows[:, 0] - rs["first_shear_step"]) * rs["shear_per_step"]
     assert np.sum(turns >= 0) >= 3 and turns.max() <= 0.0003 * (1 + 1e-9)
     assert not (tmp_path / "out" / "liquid.log").exists()
+    # -var from packing (the rate sweep's sector points, doc/split_bottom_cells.md): the
+    # same poured packing, wet again, with film flow (mu > 0), into another folder
+    mu = 2e-14
+    again = run_deck(repo / "input_scripts" / "split_bottom_sector.in", 2,
+                     {"outdir": tmp_path / "again", "tools": repo / "tools", "python": sys.executable,
+                      "height_mm": 5, "relax_time": 0.01, "turns": 0.0003, "preshear_disp": 2e-5,
+                      "ndumps": 2, "nvtk": 1, "nthermo": 6, "nrestart": 2, "from": "packing",
+                      "packing": tmp_path / "out" / "packed.restart", "mu": mu}, workdir=tmp_path)
+    assert again.returncode == 0, again.output[-3000:]
+    wet2 = [row for row in again.thermo if "liquid[7" in row]
+    assert len(wet2) > 8 and all(row["Atoms"] == n for row in wet2)
+    assert wet2[0]["Step"] == wet[0]["Step"], "no new pour: the wet stages start at the packing's step"
+    for row in wet2:
+        assert abs(row["f_liquid[7]"]) < 1e-12, row
+        assert abs(row["f_liquid[1]"] - total0) <= 1e-12 * total0
+    rs2 = json.loads((tmp_path / "again" / "run.json").read_text())
+    assert rs2["mu"] == pytest.approx(mu, rel=1e-12) and rs["mu"] == 0
+    assert rs2["first_shear_step"] == rs["first_shear_step"], "the same stages after the packing"
 
 
 def write_cluster(path, centre_phi, radius=0.03, z=0.001):
