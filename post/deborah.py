@@ -149,9 +149,16 @@ def network_of_run(run_dir, settings):
 def band_width_of_run(run_dir, settings):
     """Mean erf width W [m] over the heights the depletion uses (post/band.csv, good fits at
     z >= the depletion's z_min); None without band.csv."""
+    w, _, src = band_of_run(run_dir, settings)
+    return w, src
+
+
+def band_of_run(run_dir, settings):
+    """Mean erf width W and centre a_c [m] over the heights the depletion uses
+    (post/band.csv, good fits at z >= the depletion's z_min); Nones without band.csv."""
     path = os.path.join(run_dir, "post", "band.csv")
     if not os.path.exists(path):
-        return None, None
+        return None, None, None
     t = read_csv(path)
     z_min = 0.0
     summary = read_summary(run_dir)
@@ -159,8 +166,19 @@ def band_width_of_run(run_dir, settings):
         z_min = summary["depletion"].get("z_min") or 0.0
     ok = (t["ok"] > 0) & (t["z"] >= z_min - 1e-12) & np.isfinite(t["width"])
     if not ok.any():
+        return None, None, None
+    return (float(np.mean(t["width"][ok])), float(np.mean(t["a_c"][ok])),
+            "post/band.csv, mean of %d heights z >= %.1f mm" % (ok.sum(), z_min * 1e3))
+
+
+def circular_speed(settings, centre):
+    """The circular cell's relative speed across the band, Omega r_c (the inner part turns
+    once per period, the outer rests), at the band centre r_c, else at the slit."""
+    r = centre if centre is not None else settings.get("slit")
+    if r is None or not settings.get("period"):
         return None, None
-    return float(np.mean(t["width"][ok])), "post/band.csv, mean of %d heights z >= %.1f mm" % (ok.sum(), z_min * 1e3)
+    where = "the band centre r_c = %.2f mm" % (r * 1e3) if centre is not None else "the slit"
+    return 2.0 * math.pi * r / float(settings["period"]), "Omega r at %s (period %g s)" % (where, settings["period"])
 
 
 def read_summary(run_dir):
@@ -250,12 +268,14 @@ def analyse(args, run_dir=None, need_mu=True):
     res = {"run_dir": run_dir, "notes": notes}
     res["mu"] = pick(getattr(args, "mu", None), "mu")
     res["speed"] = pick(args.speed, "speed")
+    res["speed_source"] = "option" if args.speed is not None else "run.json speed"
+    circular = settings.get("geometry") == "circular"
     res["tension"] = pick(args.tension, "tension")
     res["contact_angle"] = pick(args.contact_angle, "contact_angle")
     rmin, rmax = pick(args.rmin_mm, "rmin", 1e-3), pick(args.rmax_mm, "rmax", 1e-3)
     res["dt"] = pick(args.dt, "dt")
     for name, v in (("speed", res["speed"]), ("rmin", rmin), ("rmax", rmax)):
-        if v is None:
+        if v is None and not (name == "speed" and circular):  # (circular: from the band, below)
             raise PostError("no %s: give a run folder (run.json) or --%s" % (name, name.replace("_", "-")
                                                                                + ("-mm" if name[0] == "r" else "")))
     res["radius"] = 0.5 * (rmin + rmax)
@@ -276,16 +296,23 @@ def analyse(args, run_dir=None, need_mu=True):
                                res["tension"])
     res["pressure"], res["slope"] = float(p0[0]), float(slope[0])
     # the band
+    centre = None
     if args.band_width_mm is not None:
         res["band_width"], res["band_width_source"] = args.band_width_mm * 1e-3, "option"
+        if circular and run_dir:
+            centre = band_of_run(run_dir, settings)[1]
     else:
-        w, src = band_width_of_run(run_dir, settings) if run_dir else (None, None)
+        w, centre, src = band_of_run(run_dir, settings) if run_dir else (None, None, None)
         if w is None and settings.get("band_width_mm") is not None:
             w, src = float(settings["band_width_mm"]) * 1e-3, "run.json band_width_mm (the deck's estimate)"
             notes.append("no post/band.csv: W is the deck's estimate, run post/pipeline.py first")
         if w is None:
             raise PostError("no band width: give --band-width-mm or post-process the run first")
         res["band_width"], res["band_width_source"] = w, src
+    if res["speed"] is None and circular:
+        res["speed"], res["speed_source"] = circular_speed(settings, centre)
+        if res["speed"] is None:
+            raise PostError("%s: no period or slit in run.json: give --speed" % run_dir)
     res["rate"] = band_rate(res["speed"], res["band_width"])
     if need_mu:
         if res["mu"] is None:
@@ -330,8 +357,9 @@ def describe(res):
     lines.append("Young-Laplace at V0 (R1 = R2 = %.4g mm, s = 0, theta = %g deg, gamma = %g N/m): P = %.5g Pa, "
                  "|dP/dV| = %.5g Pa/m^3" % (res["radius"] * 1e3, res["contact_angle"], res["tension"],
                                             res["pressure"], res["slope"]))
-    lines.append("band: W = %.4g mm (%s), V = %g m/s -> |gamma_dot| = V/(sqrt(pi) W) = %.5g 1/s"
-                 % (res["band_width"] * 1e3, res["band_width_source"], res["speed"], res["rate"]))
+    lines.append("band: W = %.4g mm (%s), V = %.5g m/s (%s) -> |gamma_dot| = V/(sqrt(pi) W) = %.5g 1/s"
+                 % (res["band_width"] * 1e3, res["band_width_source"], res["speed"], res["speed_source"],
+                    res["rate"]))
     if "De" in res:
         lines.append("mu = %.5g m^3/(Pa s): tau_eq = 1/(2 z mu |dP/dV|) = %.5g s, De = |gamma_dot| tau_eq = %.5g"
                      % (res["mu"], res["tau_eq"], res["De"]))
@@ -464,7 +492,8 @@ def cmd_table(args):
         dep = summary.get("depletion") or {}
         per_z = [r for _, r in dep.get("per_height") or []]
         ratios = window_ratios(d, summary)
-        row = {"kind": KINDS[kind], "mu": mu, "speed": float(settings.get("speed", math.nan)), "De": de,
+        speed = settings.get("speed", settings.get("slit_speed", math.nan))  # (circular: at the slit)
+        row = {"kind": KINDS[kind], "mu": mu, "speed": float(speed), "De": de,
                "tau_eq": tau, "depletion": dep.get("value", math.nan),
                "depletion_err": float(np.std(per_z, ddof=1) / math.sqrt(len(per_z))) if len(per_z) > 1 else math.nan}
         for q in ("liquid_ratio", "bridge_ratio"):

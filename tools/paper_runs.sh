@@ -33,6 +33,14 @@
 #                                             a time on one rank each (about 3.3 h each on a free
 #                                             core); a run with restart files goes on from the
 #                                             newer one; then post-sector
+#   tools/paper_runs.sh rate-sector OUT REF [TURNS]
+#                                             the rate sweep's sector points (issue 9): film-flow
+#                                             runs at De = $RATE_SECTOR_DE (0.1 1 10) on the poured
+#                                             packing of REF (a post-processed sector run, M2, mu = 0,
+#                                             whose network and band plan the mu), TURNS (2) turns each,
+#                                             $SECTOR_JOBS at a time; the limits: REF and the M1 run on
+#                                             its packing ($RATE_SECTOR_M1, default REF/../m1_s1) up to
+#                                             TURNS; then rate.csv, rate.png
 #   tools/paper_runs.sh post-linear OUT       post-processing only (also of an unfinished run:
 #   tools/paper_runs.sh post-circular OUT     every dump written so far is used)
 #   tools/paper_runs.sh post-sector OUT [C]   the pipeline on every sector run, with the continuum
@@ -43,14 +51,15 @@
 # Environment: NP_LINEAR (2) ranks for the linear runs; RUN_TIME_LIMIT (e.g. 55m,
 # empty: none) stops the circular runs after that time (timeout), keeping their
 # dumps; YOUNGS (stiffness sweep); RATE_DE (0.03 0.1 0.3 1 3 10 30 100) and
-# RATE_CHECK_DE (1), RATE_CHECK_SPEED (0.045 m/s) for the rate sweep; SECTOR_SEEDS
+# RATE_CHECK_DE (1), RATE_CHECK_SPEED (0.045 m/s) for the rate sweep; RATE_SECTOR_DE
+# and RATE_SECTOR_M1 for its sector points; SECTOR_SEEDS
 # and LINEAR_SEEDS (seed:ins_seed pairs), SECTOR_JOBS, SECTOR_C and SECTOR_POST_OPTS (more pipeline options,
 # e.g. --n-windows 3 for an unfinished run) for the sector; a run folder that
 # already has a final restart is not run again (delete it to rerun).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
-usage() { sed -n '2,49p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,58p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [ $# -ge 2 ] || usage
 WHAT="$1"; OUT="$2"
 mkdir -p "$OUT"
@@ -231,8 +240,89 @@ if r.get("De_c"): print("--de-c=%g" % r["De_c"])' "$OUT/paper.json" "$OUT/refere
     --csv "$OUT/rate_drawn.csv"
 }
 
+# The rate sweep's sector points (doc/split_bottom_cells.md, "The rate sweep"). Unlike the
+# linear cell the sector has capillary forces and gravity: each run has its own band, and the
+# limits must be cut at the same turns. A view of a run up to TURNS: its run.json, its
+# liquid.txt up to that step and links to its dumps up to it.
+view_until() {  # src dst turns
+  "$PY" - "$1" "$2" "$3" <<'PYEOF'
+import glob, json, os, re, sys
+src, dst, turns = sys.argv[1], sys.argv[2], float(sys.argv[3])
+rs = json.load(open(os.path.join(src, "run.json")))
+last = rs["first_shear_step"] + round(turns / rs["shear_per_step"])
+os.makedirs(dst, exist_ok=True)
+steps = []
+for pattern in (rs.get("atoms_dump", "atoms.*.dump"), rs.get("bridges_dump", "bridges.*.dump")):
+    for path in glob.glob(os.path.join(src, pattern)) + glob.glob(os.path.join(src, pattern + ".gz")):
+        m = re.search(r"\.(\d+)\.dump", os.path.basename(path))
+        if m and int(m.group(1)) <= last:  # (dumps lie on multiples of dump_every)
+            steps.append(int(m.group(1)))
+            link = os.path.join(dst, os.path.basename(path))
+            if not os.path.lexists(link):
+                os.symlink(os.path.abspath(path), link)
+rows = [line for line in open(os.path.join(src, rs.get("liquid_file", "liquid.txt")))]
+reached = max([int(float(r.split()[0])) for r in rows if r.strip() and not r.startswith("#")] or [0])
+if reached < last or not steps:
+    sys.exit("%s: not at %g turns yet (step %d of %d)" % (src, turns, reached, last))
+with open(os.path.join(dst, rs.get("liquid_file", "liquid.txt")), "w") as fo:
+    fo.writelines(r for r in rows if r.startswith("#") or not r.split() or int(float(r.split()[0])) <= last)
+json.dump(dict(rs, turns=turns, view_of=os.path.abspath(src)), open(os.path.join(dst, "run.json"), "w"), indent=1)
+print("%s: %s up to step %d (%g turns)" % (dst, src, last, turns))
+PYEOF
+}
+
+post_sector_dir() {  # run_dir
+  # shellcheck disable=SC2086
+  "$PY" "$REPO_ROOT/post/pipeline.py" "$1" --no-progress ${SECTOR_POST_OPTS:-} --solver "$BUILD_DIR/liquid-continuum" \
+    | tee "$1/summary.txt"
+}
+
+run_rate_sector() {  # ref turns
+  local ref="$1" turns="$2" m1="${RATE_SECTOR_M1:-$(dirname "$1")/m1_s1}" dirs=() limits=() de mu frac
+  local seed ins ndumps
+  read -r seed ins < <("$PY" -c 'import json, sys; r = json.load(open(sys.argv[1])); print(r["seed"], r["ins_seed"])' \
+                         "$ref/run.json")
+  [ -f "$ref/packed.restart" ] || { log "$ref has no packed.restart"; return 1; }
+  # the same snapshot spacing as the sector runs (ndumps 16 over 8 turns: every 0.5 turns)
+  ndumps=$(awk -v t="$turns" 'BEGIN {n = int(2 * t + 0.5); print (n < 1 ? 1 : n)}')
+  view_until "$ref" "$OUT/m2_mu0" "$turns"
+  post_sector_dir "$OUT/m2_mu0"
+  limits+=("$OUT/m2_mu0")
+  if view_until "$m1" "$OUT/m1" "$turns"; then
+    post_sector_dir "$OUT/m1"; limits+=("$OUT/m1")
+  else
+    log "no M1 limit at $turns turns (RATE_SECTOR_M1=$m1)"
+  fi
+  "$PY" "$REPO_ROOT/post/deborah.py" mu "$OUT/m2_mu0" --de "${RATE_SECTOR_DE// /,}" \
+    --calc "$BUILD_DIR/liquid-bridge-calc" | tee "$OUT/plan.txt"
+  local running=0
+  while read -r de mu frac; do
+    d="$OUT/de_$de"; dirs+=("$d"); mkdir -p "$d"
+    (
+      if [ -f "$d/split_bottom_sector.restart" ]; then log "$d: done already"; exit 0; fi
+      from=(-var from packing -var packing "$ref/packed.restart")
+      if ls "$d"/shear.restart.[12] > /dev/null 2>&1; then
+        from=(-var from continue -var restart_file "$(ls -t "$d"/shear.restart.[12] | head -1)")
+      fi
+      log "sector, M2, De = $de (mu = $mu, dt_frac = $frac), $turns turns in $d"
+      mpirun -np 1 "$BUILD_DIR/liggghts-liquid" -in input_scripts/split_bottom_sector.in -log none \
+        -var outdir "$d" -var model migration -var seed "$seed" -var ins_seed "$ins" -var turns "$turns" \
+        -var python "$PY" "${SECTOR_VARS[@]}" -var ndumps "$ndumps" -var mu "$mu" -var dt_frac "$frac" \
+        "${from[@]}" >> "$d.screen" 2>&1
+    ) &
+    running=$((running + 1))
+    if [ "$running" -ge "${SECTOR_JOBS:-2}" ]; then wait -n || true; running=$((running - 1)); fi
+  done < <("$PY" "$REPO_ROOT/post/deborah.py" mu "$OUT/m2_mu0" --de "${RATE_SECTOR_DE// /,}" --plain \
+             --calc "$BUILD_DIR/liquid-bridge-calc")
+  wait
+  for d in "${dirs[@]}"; do post_sector_dir "$d"; done
+  "$PY" "$REPO_ROOT/post/deborah.py" table "${limits[@]}" "${dirs[@]}" --csv "$OUT/rate.csv" \
+    --calc "$BUILD_DIR/liquid-bridge-calc" | tee "$OUT/rate.txt"
+  "$PY" "$REPO_ROOT/post/figures.py" rate --table "$OUT/rate.csv" --out "$OUT/rate.png" --csv "$OUT/rate_drawn.csv"
+}
+
 case "$WHAT" in
-  linear|linear-seeds|stiffness|circular|rate|sector) prepare_build ;;
+  linear|linear-seeds|stiffness|circular|rate|sector|rate-sector) prepare_build ;;
   post-linear|post-circular|post-sector) ;;
   *) usage ;;
 esac
@@ -247,6 +337,10 @@ cp -r "$REPO_ROOT/input_scripts" "$REPO_ROOT/tools" "$OUT/.decks/"
 cd "$OUT/.decks"
 
 case "$WHAT" in
+  rate-sector)
+    [ $# -ge 3 ] || usage
+    RATE_SECTOR_DE="${RATE_SECTOR_DE:-0.1 1 10}"
+    run_rate_sector "$(cd "$3" && pwd)" "${4:-2}" ;;
   linear)
     mkdir -p "$OUT/linear_m2"
     run_linear "$OUT/linear_m2" "${3:-8}"

@@ -48,7 +48,7 @@ def stub(tmp_path):
 
 
 def make_run(d, mu=2e-14, model="migration", bridges=((1, 2, 1e-11), (1, 3, 2e-12), (1, 4, 1e-11), (2, 3, 1e-12)),
-             depletion=0.3, ratios=(0.7, 0.9)):
+             depletion=0.3, ratios=(0.7, 0.9), settings_update=None, centre=0.025):
     """A run folder: 100 grains; 280 and 320 bridges over the measured shear (steps 100, 200),
     each of 1e-11 m^3 on average (a pre-shear row at step 50 with other numbers is not
     counted); band widths 6 and 8 mm at z >= 3 mm (the others excluded)."""
@@ -57,6 +57,11 @@ def make_run(d, mu=2e-14, model="migration", bridges=((1, 2, 1e-11), (1, 3, 2e-1
                 "rmin": 0.0008, "rmax": 0.001, "tension": 0.05, "contact_angle": 0, "dt": 1e-5,
                 "first_shear_step": 100, "fix_id": "liquid", "liquid_file": "liquid.txt",
                 "atoms_dump": "atoms.*.dump", "bridges_dump": "bridges.*.dump"}
+    for k, v in (settings_update or {}).items():
+        if v is None:
+            settings.pop(k)
+        else:
+            settings[k] = v
     with open(os.path.join(d, "run.json"), "w") as fh:
         json.dump(settings, fh)
     with open(os.path.join(d, "liquid.txt"), "w") as fh:
@@ -71,7 +76,7 @@ def make_run(d, mu=2e-14, model="migration", bridges=((1, 2, 1e-11), (1, 3, 2e-1
                kind="local")
     write_csv(os.path.join(d, "post", "band.csv"),
               {"window": np.array([1, 1, 1, 1]), "z": np.array([0.001, 0.005, 0.007, 0.009]),
-               "a_c": np.full(4, 0.025), "a_c_err": np.zeros(4), "width": np.array([0.002, 0.006, 0.008, 0.1]),
+               "a_c": np.array([0.3, centre, centre, 0.3]), "a_c_err": np.zeros(4), "width": np.array([0.002, 0.006, 0.008, 0.1]),
                "width_err": np.zeros(4), "u_low": np.zeros(4), "u_high": np.zeros(4), "amplitude": np.zeros(4),
                "rms": np.zeros(4), "n_points": np.full(4, 10), "ok": np.array([1, 1, 1, 0])})
     summary = {"depletion": {"z_min": 0.003, "value": depletion,
@@ -120,6 +125,34 @@ def test_de_of_a_run(tmp_path, stub):
     assert res["mu_max"] == pytest.approx(1.0 / (1e-5 * 4 * 31.62278 * 1.581139e13), rel=1e-4)
     assert res["De_min"] == pytest.approx(7.253866 * 10.54093e-5, rel=1e-4)
     assert "De = |gamma_dot| tau_eq = 1.91" in p.stdout
+
+
+def test_de_of_a_circular_run_takes_omega_times_the_band_centre(tmp_path, stub):
+    """The sector (run.json: geometry circular, period, slit, slit_speed, no speed): the
+    relative speed across the band is Omega r_c at the band centre (post/band.csv, the
+    heights the depletion uses: 140 mm), not at the slit (150 mm):
+    V = 2 pi 0.14 / 37.5 = 0.02345722 m/s, |gamma_dot| = V / (sqrt(pi) 0.007) = 1.890617 1/s,
+    De = 1.890617 x 0.2635231 = 0.4982214. The table's speed column: the slit speed."""
+    d = make_run(str(tmp_path / "run"), centre=0.14,
+                 settings_update={"deck": "split_bottom_sector", "geometry": "circular", "speed": None,
+                                  "period": 37.5, "slit": 0.15, "slit_speed": 2 * math.pi * 0.15 / 37.5})
+    out = tmp_path / "de.json"
+    p = run_script("deborah.py", "de", d, "--calc", stub, "--json", out)
+    assert p.returncode == 0, p.stderr
+    res = json.loads(out.read_text())
+    assert res["speed"] == pytest.approx(0.02345722, rel=1e-6)
+    assert res["rate"] == pytest.approx(1.890617, rel=1e-6)
+    assert res["De"] == pytest.approx(0.4982214, rel=1e-4)
+    assert "band centre r_c = 140.00 mm" in p.stdout
+    p = run_script("deborah.py", "table", d, "--calc", stub, "--csv", tmp_path / "rate.csv")
+    assert p.returncode == 0, p.stderr
+    t = read_csv(str(tmp_path / "rate.csv"))
+    assert t["speed"][0] == pytest.approx(2 * math.pi * 0.15 / 37.5, rel=1e-9)  # (the CSV: 10 digits)
+    assert t["De"][0] == pytest.approx(0.4982214, rel=1e-4)
+    # without a period the speed is unknown: an error that says what to give
+    d2 = make_run(str(tmp_path / "run2"), settings_update={"geometry": "circular", "speed": None})
+    p = run_script("deborah.py", "de", d2, "--calc", stub)
+    assert p.returncode != 0 and "give --speed" in p.stderr
 
 
 def test_stability_of_a_run_without_film_flow_uses_the_formation_volume(tmp_path, stub):
