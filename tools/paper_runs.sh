@@ -242,33 +242,10 @@ if r.get("De_c"): print("--de-c=%g" % r["De_c"])' "$OUT/paper.json" "$OUT/refere
 
 # The rate sweep's sector points (doc/split_bottom_cells.md, "The rate sweep"). Unlike the
 # linear cell the sector has capillary forces and gravity: each run has its own band, and the
-# limits must be cut at the same turns. A view of a run up to TURNS: its run.json, its
-# liquid.txt up to that step and links to its dumps up to it.
+# limits must be cut at the same turns (post/run_view.py: run.json, liquid.txt up to the
+# cut, links to the dumps up to it).
 view_until() {  # src dst turns
-  "$PY" - "$1" "$2" "$3" <<'PYEOF'
-import glob, json, os, re, sys
-src, dst, turns = sys.argv[1], sys.argv[2], float(sys.argv[3])
-rs = json.load(open(os.path.join(src, "run.json")))
-last = rs["first_shear_step"] + round(turns / rs["shear_per_step"])
-os.makedirs(dst, exist_ok=True)
-steps = []
-for pattern in (rs.get("atoms_dump", "atoms.*.dump"), rs.get("bridges_dump", "bridges.*.dump")):
-    for path in glob.glob(os.path.join(src, pattern)) + glob.glob(os.path.join(src, pattern + ".gz")):
-        m = re.search(r"\.(\d+)\.dump", os.path.basename(path))
-        if m and int(m.group(1)) <= last:  # (dumps lie on multiples of dump_every)
-            steps.append(int(m.group(1)))
-            link = os.path.join(dst, os.path.basename(path))
-            if not os.path.lexists(link):
-                os.symlink(os.path.abspath(path), link)
-rows = [line for line in open(os.path.join(src, rs.get("liquid_file", "liquid.txt")))]
-reached = max([int(float(r.split()[0])) for r in rows if r.strip() and not r.startswith("#")] or [0])
-if reached < last or not steps:
-    sys.exit("%s: not at %g turns yet (step %d of %d)" % (src, turns, reached, last))
-with open(os.path.join(dst, rs.get("liquid_file", "liquid.txt")), "w") as fo:
-    fo.writelines(r for r in rows if r.startswith("#") or not r.split() or int(float(r.split()[0])) <= last)
-json.dump(dict(rs, turns=turns, view_of=os.path.abspath(src)), open(os.path.join(dst, "run.json"), "w"), indent=1)
-print("%s: %s up to step %d (%g turns)" % (dst, src, last, turns))
-PYEOF
+  "$PY" "$REPO_ROOT/post/run_view.py" "$1" "$2" --shear "$3"
 }
 
 post_sector_dir() {  # run_dir
