@@ -55,11 +55,13 @@
 # and RATE_SECTOR_M1 for its sector points; SECTOR_SEEDS
 # and LINEAR_SEEDS (seed:ins_seed pairs), SECTOR_JOBS, SECTOR_C and SECTOR_POST_OPTS (more pipeline options,
 # e.g. --n-windows 3 for an unfinished run) for the sector; a run folder that
-# already has a final restart is not run again (delete it to rerun).
+# already has a final restart is not run again (delete it to rerun), one with
+# restart files of its shear (linear and sector) goes on from the newer one, so
+# the same command repeated in the next sitting continues where it stopped.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
-usage() { sed -n '2,58p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,60p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [ $# -ge 2 ] || usage
 WHAT="$1"; OUT="$2"
 mkdir -p "$OUT"
@@ -100,13 +102,25 @@ legacy_opts() {  # run_dir geometry
   fi
 }
 
-run_linear() {  # run_dir disp [extra -var ...]
-  local dir="$1" disp="$2"; shift 2
+run_linear() {  # run_dir disp [extra -var ...]: goes on from a restart file if any
+  local dir="$1" disp="$2" from=(); shift 2
   if [ -f "$dir/split_bottom_linear.restart" ]; then log "$dir: done already"; return 0; fi
-  log "linear cell, M2, $disp m of shear in $dir"
+  local vars=("$@")
+  if ls "$dir"/shear.restart.[12] > /dev/null 2>&1; then
+    from=(-var from continue -var restart_file "$(ls -t "$dir"/shear.restart.[12] | head -1)")
+    log "$dir: continuing from ${from[3]}"
+    # (LAMMPS keeps the first -var of a name: drop the caller's start from a packing)
+    vars=()
+    while [ $# -gt 0 ]; do
+      if [ "$1" = -var ] && { [ "$2" = from ] || [ "$2" = packing ]; }; then shift 3; continue; fi
+      vars+=("$1"); shift
+    done
+  else
+    log "linear cell, $disp m of shear in $dir"
+  fi
   mpirun -np "${NP_LINEAR:-2}" "$BUILD_DIR/liggghts-liquid" -in input_scripts/split_bottom_linear.in \
-    -log none -var outdir "$dir" -var disp "$disp" -var python "$PY" "${LINEAR_VARS[@]}" "$@" \
-    > "$dir.screen"
+    -log none -var outdir "$dir" -var disp "$disp" -var python "$PY" "${LINEAR_VARS[@]}" "${vars[@]}" \
+    "${from[@]}" >> "$dir.screen"
 }
 
 post_linear_dir() {  # run_dir
