@@ -319,13 +319,17 @@ case "$WHAT" in
 esac
 setup_mpi_env
 PY="$(find_system_python)"
-# The runs read a copy of the decks and tools (OUT/.decks): LIGGGHTS reads its deck
+# The runs read a copy of the decks and tools (OUT/.decks.PID): LIGGGHTS reads its deck
 # line by line while it runs, so an edit of input_scripts/ during an hours-long run
 # would garble the commands after its `run` (post/ is read from the repository).
 [ -d "$BUILD_DIR" ] && BUILD_DIR="$(cd "$BUILD_DIR" && pwd)"  # the runs start elsewhere
-rm -rf "$OUT/.decks"; mkdir -p "$OUT/.decks"
-cp -r "$REPO_ROOT/input_scripts" "$REPO_ROOT/tools" "$OUT/.decks/"
-cd "$OUT/.decks"
+# One copy per invocation (OUT/.decks.PID, removed at the end): two modes run on the
+# same OUT side by side must not replace each other's decks.
+DECKS="$OUT/.decks.$$"
+mkdir -p "$DECKS"
+trap 'cd "$OUT" && rm -rf "$DECKS"' EXIT
+cp -r "$REPO_ROOT/input_scripts" "$REPO_ROOT/tools" "$DECKS/"
+cd "$DECKS"
 
 case "$WHAT" in
   rate-sector)
