@@ -102,8 +102,6 @@ def fig3(args):
         ax.plot(table["distance_from_outer_wall"] * 1e3, mean / scale, ("--", ":", "-.")[k % 3], color="k",
                 lw=1.5, label=label + (" (mean of %d runs' solutions)" % len(group) if len(group) > 1 else ""))
         table["content_prediction" + ("_%d" % (k + 1) if k else "")] = mean
-    if args.prediction:
-        ax.legend(fontsize=8)
     ax.axvline(args.r_outer_mm - args.r_slit_mm, color="0.5", ls="--", lw=1)
     ax.text(args.r_outer_mm - args.r_slit_mm, ax.get_ylim()[1], " slit (R = %g mm)" % args.r_slit_mm,
             va="top", color="0.4", fontsize=9)
@@ -111,8 +109,9 @@ def fig3(args):
     ax.set_ylabel("liquid content (normalised)" if args.normalize else "liquid content [% of sample volume]")
     ax.set_title(args.title or "bridge liquid per sample volume")
     ax.set_xlim(0, args.r_outer_mm - args.r_inner_mm)
-    ax.legend(fontsize=8)
-    fig.savefig(args.out, dpi=args.dpi)
+    # below the axes: inside, it would hide the slit's label or the profile's edges
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13))
+    fig.savefig(args.out, dpi=args.dpi, bbox_inches="tight")
     plt.close(fig)
     if args.csv:
         write_csv(args.csv, table)
