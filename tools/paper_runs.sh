@@ -274,7 +274,8 @@ run_rate_sector() {  # ref turns
   read -r seed ins < <("$PY" -c 'import json, sys; r = json.load(open(sys.argv[1])); print(r["seed"], r["ins_seed"])' \
                          "$ref/run.json")
   [ -f "$ref/packed.restart" ] || { log "$ref has no packed.restart"; return 1; }
-  # the same snapshot spacing as the sector runs (ndumps 16 over 8 turns: every 0.5 turns)
+  # the same snapshot spacing as the sector runs (ndumps 16 over 8 turns: every 0.5 turns;
+  # before SECTOR_VARS: LAMMPS keeps the first -var of a name)
   ndumps=$(awk -v t="$turns" 'BEGIN {n = int(2 * t + 0.5); print (n < 1 ? 1 : n)}')
   view_until "$ref" "$OUT/m2_mu0" "$turns"
   post_sector_dir "$OUT/m2_mu0"
@@ -298,7 +299,7 @@ run_rate_sector() {  # ref turns
       log "sector, M2, De = $de (mu = $mu, dt_frac = $frac), $turns turns in $d"
       mpirun -np 1 "$BUILD_DIR/liggghts-liquid" -in input_scripts/split_bottom_sector.in -log none \
         -var outdir "$d" -var model migration -var seed "$seed" -var ins_seed "$ins" -var turns "$turns" \
-        -var python "$PY" "${SECTOR_VARS[@]}" -var ndumps "$ndumps" -var mu "$mu" -var dt_frac "$frac" \
+        -var python "$PY" -var ndumps "$ndumps" "${SECTOR_VARS[@]}" -var mu "$mu" -var dt_frac "$frac" \
         "${from[@]}" >> "$d.screen" 2>&1
     ) &
     running=$((running + 1))
