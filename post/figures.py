@@ -338,7 +338,11 @@ def rate(args):
         for q, f, color, what in series:
             for k, v in enumerate(speeds):
                 sel = sorted((p for p in film if p["speed"] == v), key=lambda p: p["De"])
-                ax.errorbar([p["De"] for p in sel], [f * p[q] for p in sel], yerr=[f * p[q + "_err"] for p in sel],
+                err = np.array([f * p[q + "_err"] for p in sel], float)
+                # (no bar where a point has no scatter: one snapshot in its window; matplotlib
+                # cannot draw error bars that are all NaN)
+                err = np.where(np.isfinite(err), err, 0.0) if np.isfinite(err).any() else None
+                ax.errorbar([p["De"] for p in sel], [f * p[q] for p in sel], yerr=err,
                             fmt=markers[k % len(markers)] + ("-" if k == 0 else ""), color=color, ms=5, capsize=2,
                             mfc=color if k == 0 else "white",
                             label="%s, V = %g m/s" % (what, v) if len(speeds) > 1 else what)

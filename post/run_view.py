@@ -6,8 +6,9 @@
 
 DST gets SRC's run.json (with ``view_of`` and the cut), the fix's file (liquid.txt) up to the
 cut's step, and symbolic links to SRC's atom and bridge dumps (also .gz) at steps up to it.
-The cut's step is first_shear_step + S / shear_per_step. It refuses a SRC whose fix file has
-not reached that step yet (the run has not got there). Used by tools/paper_runs.sh rate-sector
+The cut's step is first_shear_step + S / shear_per_step. It refuses a SRC that has not got
+there yet: neither its fix file nor its dumps reach the step, and it has no final restart
+file (DECK.restart, which says it ran its whole shear). Used by tools/paper_runs.sh rate-sector
 to measure the limits of the rate sweep at the film-flow runs' shear.
 """
 
@@ -45,6 +46,22 @@ def row_step(line):
     return int(float(words[0]))
 
 
+def dump_paths(src, settings):
+    """(step, path) of every atom and bridge dump of the run (also .gz)."""
+    out = []
+    for key, default in (("atoms_dump", "atoms.*.dump"), ("bridges_dump", "bridges.*.dump")):
+        pattern = settings.get(key, default)
+        for path in sorted(glob.glob(os.path.join(src, pattern)) + glob.glob(os.path.join(src, pattern + ".gz"))):
+            m = DUMP_STEP.search(os.path.basename(path))
+            if m:
+                out.append((int(m.group(1)), path))
+    return out
+
+
+def dump_steps(src, settings):
+    return [step for step, _ in dump_paths(src, settings)]
+
+
 def make_view(src, dst, shear=None, step=None):
     """Writes the view; returns (last step, number of linked dumps)."""
     settings = read_run_settings(src)
@@ -54,6 +71,12 @@ def make_view(src, dst, shear=None, step=None):
     name = settings.get("liquid_file", "liquid.txt")
     rows = fix_file_rows(os.path.join(src, name))
     reached = max([s for s in map(row_step, rows) if s is not None] or [0])
+    reached = max([reached] + dump_steps(src, settings))
+    total = settings.get("turns") if settings.get("shear_unit") == "turns" else settings.get("disp")
+    if settings.get("deck") and os.path.exists(os.path.join(src, settings["deck"] + ".restart")) and \
+            total is not None and settings.get("shear_per_step") and settings.get("first_shear_step") is not None:
+        # finished (its final restart file): it got to its whole shear
+        reached = max(reached, int(settings["first_shear_step"] + round(total / settings["shear_per_step"])))
     if reached < last:
         raise PostError("%s: not at the cut yet (its fix file ends at step %d, the cut is at %d)"
                         % (src, reached, last))
@@ -63,14 +86,9 @@ def make_view(src, dst, shear=None, step=None):
         if os.path.islink(path) and DUMP_STEP.search(name_in_dst):
             os.remove(path)
     linked = 0
-    for key, default in (("atoms_dump", "atoms.*.dump"), ("bridges_dump", "bridges.*.dump")):
-        pattern = settings.get(key, default)
-        for path in sorted(glob.glob(os.path.join(src, pattern)) + glob.glob(os.path.join(src, pattern + ".gz"))):
-            m = DUMP_STEP.search(os.path.basename(path))
-            if not m or int(m.group(1)) > last:
-                continue
-            link = os.path.join(dst, os.path.basename(path))
-            os.symlink(os.path.abspath(path), link)
+    for dump_step, path in dump_paths(src, settings):
+        if dump_step <= last:
+            os.symlink(os.path.abspath(path), os.path.join(dst, os.path.basename(path)))
             linked += 1
     if linked == 0:
         raise PostError("%s: no dump at or before step %d" % (src, last))

@@ -270,9 +270,22 @@ post_sector_dir() {  # run_dir
 
 run_rate_sector() {  # ref turns
   local ref="$1" turns="$2" m1="${RATE_SECTOR_M1:-$(dirname "$1")/m1_s1}" dirs=() limits=() de mu frac
-  local seed ins ndumps
+  local seed ins ndumps ref_vars=()
   read -r seed ins < <("$PY" -c 'import json, sys; r = json.load(open(sys.argv[1])); print(r["seed"], r["ins_seed"])' \
                          "$ref/run.json")
+  # REF's own cell, grains, liquid and drive (its run.json), ahead of SECTOR_VARS (LAMMPS keeps
+  # the first -var of a name); RATE_SECTOR_VARS (e.g. -var relax_time 0.01) ahead of all
+  # shellcheck disable=SC2207
+  ref_vars=(${RATE_SECTOR_VARS:-} $("$PY" -c 'import json, sys
+r = json.load(open(sys.argv[1]))
+keys = (("r_inner", "r_in_mm", 1e3), ("slit", "r_slit_mm", 1e3), ("r_outer", "r_out_mm", 1e3),
+        ("height", "height_mm", 1e3), ("rmin", "rmin_mm", 1e3), ("rmax", "rmax_mm", 1e3),
+        ("sector_angle", "arc", 1), ("period", "period", 1), ("youngs", "youngs", 1),
+        ("preshear", "preshear_disp", 1), ("liquid_sample", "liquid_sample", 1),
+        ("tension", "tension", 1), ("contact_angle", "contact_angle", 1))
+out = ["-var scale 1", "-var force %s" % r["force"]] if "force" in r else ["-var scale 1"]
+out += ["-var %s %.17g" % (v, r[k] * f) for k, v, f in keys if k in r]
+print(" ".join(out))' "$ref/run.json"))
   [ -f "$ref/packed.restart" ] || { log "$ref has no packed.restart"; return 1; }
   # the same snapshot spacing as the sector runs (ndumps 16 over 8 turns: every 0.5 turns;
   # before SECTOR_VARS: LAMMPS keeps the first -var of a name)
@@ -299,7 +312,8 @@ run_rate_sector() {  # ref turns
       log "sector, M2, De = $de (mu = $mu, dt_frac = $frac), $turns turns in $d"
       mpirun -np 1 "$BUILD_DIR/liggghts-liquid" -in input_scripts/split_bottom_sector.in -log none \
         -var outdir "$d" -var model migration -var seed "$seed" -var ins_seed "$ins" -var turns "$turns" \
-        -var python "$PY" -var ndumps "$ndumps" "${SECTOR_VARS[@]}" -var mu "$mu" -var dt_frac "$frac" \
+        -var python "$PY" -var ndumps "$ndumps" "${ref_vars[@]}" "${SECTOR_VARS[@]}" -var mu "$mu" \
+        -var dt_frac "$frac" \
         "${from[@]}" >> "$d.screen" 2>&1
     ) &
     running=$((running + 1))

@@ -300,3 +300,22 @@ def test_rate_figure_draws_from_a_synthetic_sweep(tmp_path, stub):
     assert sorted(set(d["speed"])) == [0.045, 0.09]
     bad = run_script("figures.py", "rate", "--table", csv, "--mark", "water", "--out", out)
     assert bad.returncode == 1 and "LABEL=DE" in bad.stderr
+
+
+def test_rate_figure_with_points_without_scatter(tmp_path):
+    """Film-flow points whose last window holds one snapshot have no error (NaN): the figure
+    is still drawn (matplotlib's errorbar fails on error bars that are all NaN)."""
+    nan = math.nan
+    cols = {"kind": [1, 2, 0, 0], "mu": [0, 0, 5e-14, 5e-15], "speed": [0.025] * 4, "De": [nan, nan, 0.7, 7.0],
+            "tau_eq": [nan, nan, 0.13, 1.3], "depletion": [0.3, 0.0, 0.2, 0.25],
+            "depletion_err": [0.05, 0.01, nan, nan], "liquid_ratio": [0.6, 0.95, 0.7, 0.65],
+            "liquid_ratio_err": [0.01, 0.01, nan, nan], "bridge_ratio": [0.9, 0.9, 0.9, 0.9],
+            "bridge_ratio_err": [0.01, 0.01, nan, nan]}
+    csv = tmp_path / "rate.csv"
+    write_csv(str(csv), {k: np.array(v, float) for k, v in cols.items()})
+    out, drawn = tmp_path / "rate.png", tmp_path / "drawn.csv"
+    p = run_script("figures.py", "rate", "--table", csv, "--out", out, "--csv", drawn)
+    assert p.returncode == 0, p.stderr
+    assert out.stat().st_size > 10000
+    d = read_csv(str(drawn))
+    assert list(d["De"]) == [0.7, 7.0] and np.isnan(d["depletion_err"]).all()

@@ -17,7 +17,7 @@ from conftest import run_script
 
 def make_run(d):
     os.makedirs(d)
-    settings = {"geometry": "circular", "first_shear_step": 100, "shear_per_step": 0.001, "shear_unit": "turns",
+    settings = {"deck": "split_bottom_sector", "geometry": "circular", "first_shear_step": 100, "shear_per_step": 0.001, "shear_unit": "turns",
                 "turns": 1.0, "liquid_file": "liquid.txt", "atoms_dump": "atoms.*.dump",
                 "bridges_dump": "bridges.*.dump", "dump_every": 250}
     with open(os.path.join(d, "run.json"), "w") as fh:
@@ -69,3 +69,21 @@ def test_a_run_that_has_not_got_there_is_refused(tmp_path):
     assert p.returncode != 0
     assert "not at the cut yet" in p.stderr and "1100" in p.stderr and "1200" in p.stderr
     assert not os.path.exists(dst)
+
+
+def test_a_finished_run_reaches_its_whole_shear(tmp_path):
+    """Its fix file ends at step 1100 and its last dump at 1000, but with its final restart
+    file (split_bottom_sector.restart) it ran its whole 1 turn: a cut at 1 turn (step 1100)
+    is fine, and one just past it is not."""
+    src = str(tmp_path / "run")
+    make_run(src)
+    p = run_script("run_view.py", src, str(tmp_path / "v1"), "--step", "1150")
+    assert p.returncode != 0
+    open(os.path.join(src, "split_bottom_sector.restart"), "w").close()
+    lines = open(os.path.join(src, "liquid.txt")).readlines()
+    open(os.path.join(src, "liquid.txt"), "w").writelines(l for l in lines if l.startswith("#") or int(l.split()[0]) <= 1050)
+    p = run_script("run_view.py", src, str(tmp_path / "v2"), "--shear", "1.0")
+    assert p.returncode == 0, p.stderr
+    assert json.loads(open(str(tmp_path / "v2" / "run.json")).read())["view_last_step"] == 1100
+    p = run_script("run_view.py", src, str(tmp_path / "v3"), "--step", "1101")
+    assert p.returncode != 0 and "not at the cut yet" in p.stderr
