@@ -146,13 +146,39 @@ def test_chain_passes_the_same_deck_variables_every_time(slurm_env):
     assert "--oversubscribe" not in (run_dir / "argv.txt").read_text()
 
 
-def test_sector_script_waits_for_its_deck(slurm_env):
+def test_sector_script_refuses_a_missing_deck(slurm_env):
     env, run_dir, tmp = slurm_env
     env = dict(env, DECK=str(tmp / "no_such_deck.in"))
     run = job(env, SECTOR)
     assert run.returncode == 1
-    assert "does not exist (yet)" in run.stdout
+    assert "does not exist" in run.stdout
     assert not (tmp / "sbatch.txt").exists()
+
+
+@pytest.mark.parametrize("setting, expect", [("fast", {"youngs": "1e6", "period": "37.5"}), ("paper", {})])
+def test_sector_script_runs_the_sector_deck_with_its_setting_and_seeds(slurm_env, setting, expect):
+    """The sector deck, the fast setting of the README's runs or the deck's defaults, the
+    seeds of the environment, dumps every 0.5 turn; the same words in every job."""
+    env, run_dir, tmp = slurm_env
+    recorder = executable(tmp / "recorder", '#!/bin/bash\necho "$@" >> "%s/argv.txt"\nexec %s "$@"\n'
+                          % (run_dir, tmp / "fake_liggghts"))
+    env = dict(env, LIGGGHTS_EXE=str(recorder), SETTING=setting, SEED="32452843", INS_SEED="86028121",
+               FINAL_RESTART=str(run_dir / "split_bottom_circular.restart"))
+    (run_dir / "scenario.txt").write_text("killed\nfinish\n")
+    assert job(env, SECTOR).returncode == 143
+    assert job(env, SECTOR).returncode == 0
+    lines = (run_dir / "argv.txt").read_text().splitlines()
+    assert len(lines) == 2
+    for line in lines:
+        words = line.split()
+        assert words[:2] == ["-in", str(REPO / "input_scripts" / "split_bottom_sector.in")]
+        pairs = {words[k + 1]: words[k + 2] for k in range(len(words)) if words[k] == "-var"}
+        assert pairs["model"] == "migration" and pairs["turns"] == "8" and pairs["ndumps"] == "16"
+        assert pairs["seed"] == "32452843" and pairs["ins_seed"] == "86028121" and pairs["nrestart"] == "80"
+        for key in ("youngs", "period"):
+            assert pairs.get(key) == expect.get(key)
+    bad = job(dict(env, SETTING="slow"), SECTOR)
+    assert bad.returncode == 1 and "fast or paper" in bad.stdout
 
 
 @pytest.mark.parametrize("script", [CIRCULAR, SECTOR, REPO / "tools" / "cluster" / "chain.sh",
