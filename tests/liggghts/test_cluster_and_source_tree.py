@@ -126,21 +126,32 @@ def test_chain_stops_after_chain_max_jobs(slurm_env):
     assert third.returncode == 1 and "more than CHAIN_MAX=2" in third.stdout
 
 
+def recording(env, run_dir, tmp, **extra):
+    """env whose LIGGGHTS stand-in also records its command line in run_dir/argv.txt."""
+    recorder = executable(tmp / "recorder", '#!/bin/bash\necho "$@" >> "%s/argv.txt"\nexec %s "$@"\n'
+                          % (run_dir, tmp / "fake_liggghts"))
+    return dict(env, LIGGGHTS_EXE=str(recorder), **extra)
+
+
+def recorded_calls(run_dir, deck):
+    """The -var pairs of each recorded call, after checking that it ran `deck`."""
+    calls = []
+    for line in (run_dir / "argv.txt").read_text().splitlines():
+        words = line.split()
+        assert words[:2] == ["-in", str(REPO / "input_scripts" / deck)]
+        calls.append({words[k + 1]: words[k + 2] for k in range(len(words)) if words[k] == "-var"})
+    return calls
+
+
 def test_chain_passes_the_same_deck_variables_every_time(slurm_env):
     env, run_dir, tmp = slurm_env
-    fake = tmp / "fake_liggghts"
-    recorder = executable(tmp / "recorder", '#!/bin/bash\necho "$@" >> "%s/argv.txt"\nexec %s "$@"\n'
-                          % (run_dir, fake))
-    env = dict(env, LIGGGHTS_EXE=str(recorder), MODEL="suction", TURNS="3")
+    env = recording(env, run_dir, tmp, MODEL="suction", TURNS="3")
     (run_dir / "scenario.txt").write_text("killed\nfinish\n")
     job(env)
     job(env)
-    lines = (run_dir / "argv.txt").read_text().splitlines()
-    assert len(lines) == 2
-    for line in lines:
-        words = line.split()
-        assert words[:2] == ["-in", str(REPO / "input_scripts" / "split_bottom_circular.in")]
-        pairs = {words[k + 1]: words[k + 2] for k in range(len(words)) if words[k] == "-var"}
+    calls = recorded_calls(run_dir, "split_bottom_circular.in")
+    assert len(calls) == 2
+    for pairs in calls:
         assert pairs["model"] == "suction" and pairs["turns"] == "3" and pairs["scale"] == "1"
         assert pairs["nrestart"] == "160" and pairs["outdir"] == str(run_dir)
     assert "--oversubscribe" not in (run_dir / "argv.txt").read_text()
@@ -160,19 +171,14 @@ def test_sector_script_runs_the_sector_deck_with_its_setting_and_seeds(slurm_env
     """The sector deck, the fast setting of the README's runs or the deck's defaults, the
     seeds of the environment, dumps every 0.5 turn; the same words in every job."""
     env, run_dir, tmp = slurm_env
-    recorder = executable(tmp / "recorder", '#!/bin/bash\necho "$@" >> "%s/argv.txt"\nexec %s "$@"\n'
-                          % (run_dir, tmp / "fake_liggghts"))
-    env = dict(env, LIGGGHTS_EXE=str(recorder), SETTING=setting, SEED="32452843", INS_SEED="86028121",
-               FINAL_RESTART=str(run_dir / "split_bottom_circular.restart"))
+    env = recording(env, run_dir, tmp, SETTING=setting, SEED="32452843", INS_SEED="86028121",
+                    FINAL_RESTART=str(run_dir / "split_bottom_circular.restart"))
     (run_dir / "scenario.txt").write_text("killed\nfinish\n")
     assert job(env, SECTOR).returncode == 143
     assert job(env, SECTOR).returncode == 0
-    lines = (run_dir / "argv.txt").read_text().splitlines()
-    assert len(lines) == 2
-    for line in lines:
-        words = line.split()
-        assert words[:2] == ["-in", str(REPO / "input_scripts" / "split_bottom_sector.in")]
-        pairs = {words[k + 1]: words[k + 2] for k in range(len(words)) if words[k] == "-var"}
+    calls = recorded_calls(run_dir, "split_bottom_sector.in")
+    assert len(calls) == 2
+    for pairs in calls:
         assert pairs["model"] == "migration" and pairs["turns"] == "8" and pairs["ndumps"] == "16"
         assert pairs["seed"] == "32452843" and pairs["ins_seed"] == "86028121" and pairs["nrestart"] == "80"
         for key in ("youngs", "period"):
