@@ -58,10 +58,6 @@ def dump_paths(src, settings):
     return out
 
 
-def dump_steps(src, settings):
-    return [step for step, _ in dump_paths(src, settings)]
-
-
 def make_view(src, dst, shear=None, step=None):
     """Writes the view; returns (last step, number of linked dumps)."""
     settings = read_run_settings(src)
@@ -71,7 +67,8 @@ def make_view(src, dst, shear=None, step=None):
     name = settings.get("liquid_file", "liquid.txt")
     rows = fix_file_rows(os.path.join(src, name))
     reached = max([s for s in map(row_step, rows) if s is not None] or [0])
-    reached = max([reached] + dump_steps(src, settings))
+    dumps = dump_paths(src, settings)
+    reached = max([reached] + [step for step, _ in dumps])
     total = settings.get("turns") if settings.get("shear_unit") == "turns" else settings.get("disp")
     if settings.get("deck") and os.path.exists(os.path.join(src, settings["deck"] + ".restart")) and \
             total is not None and settings.get("shear_per_step") and settings.get("first_shear_step") is not None:
@@ -86,7 +83,7 @@ def make_view(src, dst, shear=None, step=None):
         if os.path.islink(path) and DUMP_STEP.search(name_in_dst):
             os.remove(path)
     linked = 0
-    for dump_step, path in dump_paths(src, settings):
+    for dump_step, path in dumps:
         if dump_step <= last:
             os.symlink(os.path.abspath(path), os.path.join(dst, os.path.basename(path)))
             linked += 1
