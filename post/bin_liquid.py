@@ -25,6 +25,15 @@ velocity is binned on N times finer bins in x (or r), |gamma_dot| taken there
 and averaged over the fine bins of each bin weighted by their grain counts (the
 same grains whose liquid the bin holds), so that a band a few bins wide keeps
 its peak rate; ``gamma_dot_coarse`` is the rate of the bins themselves.
+With ``--rate-from erf`` one erf band, its centre and log-width quadratic in z
+and one pair of plateaus (shear_band.fit_band_field), is fitted to the (fine)
+bins' velocity (v_y, or omega in the circular cell) of each window, weighted by
+their grains, and |gamma_dot| is its analytic rate averaged over each bin's
+volume: a smooth field without the noise floor that bin-averaged velocities of
+a few grains give outside the band (differences of neighbouring bins amplify
+the velocity noise by 1 / bin size, r d(omega)/dr by r / bin width, about 100
+in the paper's sector), which the continuum equation would turn into liquid
+drawn to the quieter bins (its steady state has |gamma_dot| q uniform).
 
 Writes one CSV row per bin per window (SI units) and a quick-look PNG.
 """
@@ -38,6 +47,7 @@ from typing import List, Optional, Tuple
 import numpy as np
 
 import dumpio
+import shear_band
 from postutil import (HelpFormatter, PostError, add_progress_options, parse_range, parse_windows,
                       require_columns, run_main, write_csv)
 
@@ -240,11 +250,61 @@ class WindowResult:
         return self.atom_steps if self.atom_steps else self.bridge_steps
 
 
-def combine_window(grid, index, bounds, atom_records, bridge_records, fine_records=None, refine=1):
+RATE_SOURCES = ("bins", "erf")
+
+
+def band_field_rate(grid, field, n_sub=(12, 4)):
+    """|gamma_dot| of a fitted band field (shear_band.BandField) averaged over each bin's
+    volume (n_sub points per bin in a and z, weighted by r in the circular cell)."""
+    na, nz = grid.shape
+    sa, sz = n_sub
+    fa = (np.arange(sa) + 0.5) / sa
+    fz = (np.arange(sz) + 0.5) / sz
+    ea, ez = grid.a_edges, grid.z_edges
+    a = (ea[:-1, None] + np.diff(ea)[:, None] * fa[None, :])            # (na, sa)
+    z = (ez[:-1, None] + np.diff(ez)[:, None] * fz[None, :])            # (nz, sz)
+    A = np.broadcast_to(a[:, :, None, None], (na, sa, nz, sz))
+    Z = np.broadcast_to(z[None, None, :, :], (na, sa, nz, sz))
+    du_da, du_dz = field.gradients(A, Z)
+    if grid.geometry == "linear":
+        g = np.hypot(du_da, du_dz)
+        w = np.ones_like(g)
+    else:       # u = omega: r d(omega)/dr and d(omega r)/dz
+        g = A * np.hypot(du_da, du_dz)
+        w = A
+    return (g * w).sum(axis=(1, 3)) / w.sum(axis=(1, 3))
+
+
+def window_rate(grid, velocity, omega, n_grains, source, fit_grid=None, fit_fields=None):
+    """|gamma_dot| of one window on ``grid``: 'bins' differentiates the binned velocity
+    (returns (rate, None)); 'erf' fits one smooth band (shear_band.fit_band_field) to the
+    velocity of ``fit_grid`` (default ``grid``; ``fit_fields`` = (velocity, omega, grains)
+    there) and averages its analytic rate over each bin (returns (rate, BandField)); NaN
+    where the window holds no grain. Where the fit fails (e.g. the state at rest, without a
+    band) the binned rate is returned with the failed BandField (``ok`` False, a message)."""
+    om = omega if grid.geometry == "circular" else None
+    g, _, _ = strain_rate(grid, velocity, om)
+    if source == "bins":
+        return g, None
+    if source not in RATE_SOURCES:
+        raise PostError("unknown rate source %r (expected one of %s)" % (source, ", ".join(RATE_SOURCES)))
+    fg = fit_grid or grid
+    v, o, n = fit_fields if fit_fields is not None else (velocity, om, n_grains)
+    u = v if grid.geometry == "linear" else o
+    A, Z = np.meshgrid(fg.a_centres, fg.z_centres, indexing="ij")
+    field = shear_band.fit_band_field(A, Z, u, weight=n)
+    if not field.ok:
+        return g, field
+    return np.where(n_grains > 0, band_field_rate(grid, field), np.nan), field
+
+
+def combine_window(grid, index, bounds, atom_records, bridge_records, fine_records=None, refine=1,
+                   rate_source="bins"):
     """Turn per-snapshot sums (dicts step -> sums) of one window into fields.
 
     ``fine_records`` (per-snapshot sums on the grid refined ``refine`` times in a) give
-    |gamma_dot| from the finer velocity bins (see the module doc)."""
+    |gamma_dot| from the finer velocity bins (see the module doc); ``rate_source`` 'erf'
+    takes it from the rows' erf fits."""
     vol = grid.volumes()
     nan = np.full(grid.shape, np.nan)
     na_ = len(atom_records)
@@ -276,8 +336,16 @@ def combine_window(grid, index, bounds, atom_records, bridge_records, fine_recor
     g, ga, gz = strain_rate(grid, f["velocity"], f["omega"] if grid.geometry == "circular" else None)
     f["gamma_dot"], f["gamma_dot_a"], f["gamma_dot_z"] = g, ga, gz
     f["gamma_dot_coarse"] = g
+    fs = None
     if fine_records and refine > 1:
         fs = {k: sum(r[k] for r in fine_records.values()) for k in ATOM_SUMS}
+    if rate_source != "bins" and na_:
+        fit_grid, fit_fields = (refined(grid, refine), fine_velocity(fs)) if fs else (None, None)
+        f["gamma_dot"], f["band_field"] = window_rate(grid, f["velocity"], f["omega"], f["n_grains"],
+                                                      rate_source, fit_grid, fit_fields)
+        if not f["band_field"].ok and fs:
+            f["gamma_dot"] = refined_rate(grid, refine, fs, len(fine_records))
+    elif fs:
         f["gamma_dot"] = refined_rate(grid, refine, fs, len(fine_records))
     return WindowResult(index, bounds, sorted(atom_records), sorted(bridge_records), f)
 
@@ -317,6 +385,7 @@ class BinSettings:
     r_inner: float = CIRCULAR_R_INNER
     r_outer: float = CIRCULAR_R_OUTER
     rate_refine: int = 1
+    rate_source: str = "bins"              # 'bins' or 'erf' (see the module doc)
     skip_steps: frozenset = frozenset()    # snapshots left out (e.g. off the dump grid)
 
 
@@ -329,13 +398,19 @@ def refined(grid, n):
     return Grid(grid.geometry, fine, grid.z_edges, grid.depth)
 
 
+def fine_velocity(fine_sums):
+    """(velocity, omega, grains) of summed fine-bin records."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v = np.where(fine_sums["nv"] > 0, fine_sums["v"] / fine_sums["nv"], np.nan)
+        om = np.where(fine_sums["nomega"] > 0, fine_sums["omega"] / fine_sums["nomega"], np.nan)
+    return v, om, fine_sums["n"]
+
+
 def refined_rate(grid, n, fine_sums, n_snapshots):
     """|gamma_dot| on the bins from the velocity of n times finer bins (see the module doc):
     grain-count weighted mean over each bin's fine bins of the fine-bin rate."""
     fine = refined(grid, n)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        v = np.where(fine_sums["nv"] > 0, fine_sums["v"] / fine_sums["nv"], np.nan)
-        om = np.where(fine_sums["nomega"] > 0, fine_sums["omega"] / fine_sums["nomega"], np.nan)
+    v, om, _ = fine_velocity(fine_sums)
     g, _, _ = strain_rate(fine, v, om if grid.geometry == "circular" else None)
     w = np.where(np.isfinite(g), fine_sums["n"], 0.0)
     na, nz = grid.shape
@@ -462,7 +537,7 @@ def bin_run(settings, atoms=None, bridges=None, bridge_records_out=None):
             raise PostError("window %s:%s holds no snapshot" % ("" if w[0] is None else w[0],
                                                                 "" if w[1] is None else w[1]))
         fr = {s: r for s, r in fine_recs.items() if in_window(s, w)}
-        results.append(combine_window(grid, k, w, ar, br, fr, refine))
+        results.append(combine_window(grid, k, w, ar, br, fr, refine, settings.rate_source))
     if bridge_records_out is not None:
         bridge_records_out.update(bridge_recs)
     return grid, results
@@ -688,6 +763,9 @@ def build_parser():
     p.add_argument("--rate-refine", type=int, default=1,
                    help="take |gamma_dot| from velocity bins N times finer in x or r, averaged "
                         "back onto the bins (see above)")
+    p.add_argument("--rate-from", choices=RATE_SOURCES, default="bins",
+                   help="|gamma_dot| from the binned velocity itself, or from the erf fit of each "
+                        "row of it (see above)")
     p.add_argument("--dt", type=float, help="timestep size [s] (adds time_mean)")
     p.add_argument("--wall-speed", type=float,
                    help="relative speed V of the two bottom halves [m/s] (linear) or of the rim at "
@@ -731,7 +809,8 @@ def settings_from_args(args):
         depth=args.depth_mm * 1e-3 if args.depth_mm else None, sector_angle=sector, axis=axis,
         windows=windows, n_windows=args.n_windows, liquid_column=args.liquid_column,
         bridge_mapping=dumpio.parse_bridge_columns(args.bridge_columns), progress=args.progress,
-        rate_refine=getattr(args, "rate_refine", 1) or 1)
+        rate_refine=getattr(args, "rate_refine", 1) or 1,
+        rate_source=getattr(args, "rate_from", None) or "bins")
 
 
 def main(argv=None):

@@ -405,7 +405,7 @@ def cost(args):
     ax.set_xlabel(r"$C$ [mm$^2$]")
     ax.set_ylabel("rms residual / rms without transport")
     ax.set_title(args.title or "cost profile of the continuum fit", fontsize=9)
-    ax.legend(fontsize=8, loc="lower left")
+    ax.legend(fontsize=8, loc="upper left")
     fig.savefig(args.out, dpi=args.dpi)
     plt.close(fig)
 

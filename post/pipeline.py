@@ -7,7 +7,9 @@ Steps:
   1. bin_liquid   -> bins.csv, bins.png: the first snapshot alone (the state at the
                      start of the shear, t = 0: the continuum's initial condition),
                      the others in N-1 windows of equal snapshot count; |gamma_dot|
-                     from velocity bins of --rate-bin-mm width in x; per-snapshot
+                     of one erf band fitted to the velocity of bins of --rate-bin-mm
+                     width in x (--rate-from erf, the default; or the bins'
+                     differences, --rate-from bins); per-snapshot
                      band ratios (trend.csv) and, circular, the radial liquid profile
                      (profile.csv) from the same single read of the dumps
   2. shear_band   -> band.csv, band.png (last window)
@@ -193,6 +195,10 @@ def build_parser():
     p.add_argument("--rate-bin-mm", type=float, default=1.25,
                    help="|gamma_dot| from velocity bins of about this width in x or r [mm] (the bins split "
                         "into round(bin width / this) parts; the bin width itself: the bins' own rate)")
+    p.add_argument("--rate-from", choices=bin_liquid.RATE_SOURCES, default="erf",
+                   help="|gamma_dot| from one erf band fitted to those velocity bins (smooth, without "
+                        "the noise floor of the bins' differences; bin_liquid.py), or from the bins' "
+                        "differences themselves")
     p.add_argument("--a-range-mm", help="binned x or r range LO:HI [mm] (default: the box / run.json radii)")
     p.add_argument("--z-range-mm", help="binned z range LO:HI [mm] (default: 0 to run.json's height, else the box)")
     p.add_argument("--sector-angle", default="auto", help="circular: sector angle [rad] or auto")
@@ -330,7 +336,7 @@ def run_pipeline(args):
         sector_angle=st.sector, axis_mm="0,0", from_step=None, to_step=None,
         windows=windows, n_windows=None if windows else args.n_windows,
         liquid_column=None, bridge_columns=args.bridge_columns, progress=args.progress,
-        rate_refine=max(1, int(round(args.bin_width_mm / args.rate_bin_mm))))
+        rate_refine=max(1, int(round(args.bin_width_mm / args.rate_bin_mm))), rate_from=args.rate_from)
     settings = bin_liquid.settings_from_args(ns)
     settings.skip_steps = frozenset(off)
     bridge_recs = {}
@@ -345,12 +351,22 @@ def run_pipeline(args):
     summary["windows"] = []
     for r in results:
         w = {"index": r.index, "steps": [min(r.steps), max(r.steps)], "snapshots": len(r.steps)}
+        bf = r.fields.get("band_field")
+        if bf is not None and bf.ok:
+            w["rate_band_field"] = {"params": [float(x) for x in bf.params], "z_scale": bf.z_scale,
+                                    "rms": bf.rms}
+        elif bf is not None:
+            w["rate_band_field"] = {"failed": bf.message}
+            if not (r.index == 0 and args.rest_snapshot):
+                notes.append("window %d: no erf band could be fitted to its velocity (%s); its "
+                             "|gamma_dot| is the binned one" % (r.index, bf.message))
         sh = st.shear([min(r.steps), max(r.steps)], step0)
         if sh is not None:
             w["shear"] = [float(sh[0]), float(sh[1])]
             w["shear_text"] = st.shear_text(sh[0], sh[1])
         summary["windows"].append(w)
     summary["shear_unit"] = st.shear_unit
+    summary["rate_from"] = args.rate_from
     last_text = summary["windows"][-1].get("shear_text") or "window %d" % results[-1].index
     if not args.no_figures:
         bin_liquid.plot_window(grid, results[-1], os.path.join(out, "bins.png"),
@@ -572,9 +588,10 @@ def format_summary(s):
                                                        " [at the edge of the search range]" if r.get("fit_at_range_edge") else "",
                                                        " (main fit)" if q == c["quantity"] else ""))
         lines.append("continuum: %d active cells, %d of %d left out (no grains or rate in some window; %d whole "
-                     "rows), compared at z >= %.3g mm over %d window(s)"
+                     "rows), compared at z >= %.3g mm over %d window(s); |gamma_dot| from the %s"
                      % (c["active_cells"], c["dropped_cells"], c["cells_in_range"], c["dropped_rows"],
-                        s.get("fit_z_min_mm", float("nan")), len(c.get("per_window", []))))
+                        s.get("fit_z_min_mm", float("nan")), len(c.get("per_window", [])),
+                        "fitted erf band" if s.get("rate_from") == "erf" else "binned velocity"))
     cc = s.get("continuum_compare")
     if c and cc and cc.get("rms_residual") is not None and c.get("rms_residual"):
         lines.append("continuum at C = %g mm^2: rms residual %.3g of the no-transport residual (%.2f x the "

@@ -135,6 +135,99 @@ def fit_band(a, u, u_low=None, u_high=None, min_points=5):
     return res
 
 
+@dataclass
+class BandField:
+    """A smooth band over the whole (a, z) field (see fit_band_field); ``params`` =
+    (c0, c1, c2, w0, w1, w2, u_low, u_high), z in units of ``z_scale``; W = w0 + w1 t + w2 t^2."""
+    params: np.ndarray = None
+    z_scale: float = 1.0
+    rms: float = math.nan
+    n_points: int = 0
+    ok: bool = False
+    message: str = ""
+
+    def centre(self, z):
+        c = self.params
+        t = np.asarray(z, dtype=float) / self.z_scale
+        return c[0] + t * (c[1] + t * c[2])
+
+    def width(self, z):
+        c = self.params
+        t = np.asarray(z, dtype=float) / self.z_scale
+        return c[3] + t * (c[4] + t * c[5])
+
+    def velocity(self, a, z):
+        """u(a, z) of the fitted field (v_y, or omega in the circular cell)."""
+        c = self.params
+        return erf_profile(a, self.centre(z), self.width(z), c[6], c[7])
+
+    def gradients(self, a, z):
+        """(du/da, du/dz) of the fitted field, analytic."""
+        c = self.params
+        t = np.asarray(z, dtype=float) / self.z_scale
+        w = self.width(z)
+        xi = (np.asarray(a, dtype=float) - self.centre(z)) / w
+        du_dxi = (c[7] - c[6]) / math.sqrt(math.pi) * np.exp(-xi * xi)
+        dc_dz = (c[1] + 2 * c[2] * t) / self.z_scale
+        dw_dz = (c[4] + 2 * c[5] * t) / self.z_scale
+        return du_dxi / w, -du_dxi * (dc_dz + xi * dw_dz) / w
+
+
+def fit_band_field(a, z, u, weight=None, min_rows=3):
+    """Least-squares fit of one erf band to a whole velocity field u(a, z):
+
+        u = u_low + (u_high - u_low) (1/2 + 1/2 erf((a - a_c(z)) / W(z))),
+        a_c(z) = c0 + c1 t + c2 t^2,  W(z) = w0 + w1 t + w2 t^2,  t = z / z_scale,
+
+    the row-by-row model of fit_band with the centre and the width smooth in z and one
+    pair of plateaus (the two sides' speeds). ``weight`` (e.g. grains per bin) weighs the
+    points' squared residuals. Returns a BandField (``ok`` False with a message when fewer
+    than ``min_rows`` rows can be fitted one by one for the start, the fit fails, or W is
+    not positive at every fitted height)."""
+    from scipy.optimize import least_squares
+
+    a, z, u = (np.asarray(v, dtype=float).ravel() for v in (a, z, u))
+    wt = np.ones_like(u) if weight is None else np.asarray(weight, dtype=float).ravel()
+    good = np.isfinite(a) & np.isfinite(z) & np.isfinite(u) & np.isfinite(wt) & (wt > 0)
+    a, z, u, wt = a[good], z[good], u[good], wt[good]
+    res = BandField(n_points=len(a))
+    rows = [(zz, fit_band(a[z == zz], u[z == zz])) for zz in np.unique(z)]
+    rows = [(zz, f) for zz, f in rows if f.ok and f.width > 0]
+    if len(rows) < min_rows:
+        res.message = "only %d row(s) could be fitted one by one" % len(rows)
+        return res
+    z_scale = max(float(np.max(np.abs(z))), 1e-300)
+    t = np.array([zz for zz, _ in rows]) / z_scale
+    deg = min(2, len(rows) - 1)
+    pc = np.polyfit(t, [f.a_c for _, f in rows], deg)[::-1]
+    pw = np.polyfit(t, [f.width for _, f in rows], deg)[::-1]
+    pc, pw = np.append(pc, np.zeros(3 - len(pc))), np.append(pw, np.zeros(3 - len(pw)))
+    lo = float(np.median([f.u_low for _, f in rows]))
+    hi = float(np.median([f.u_high for _, f in rows]))
+    field = BandField(z_scale=z_scale)
+    sw = np.sqrt(wt)
+
+    def resid(p):
+        field.params = p
+        return sw * (field.velocity(a, z) - u)
+
+    try:
+        sol = least_squares(resid, np.concatenate([pc, pw, [lo, hi]]), method="lm", max_nfev=4000)
+    except (ValueError, RuntimeError) as exc:
+        res.message = "fit failed: %s" % exc
+        return res
+    if not sol.success or not np.all(np.isfinite(sol.x)):
+        res.message = "fit did not converge: %s" % sol.message
+        return res
+    res.params, res.z_scale = sol.x, z_scale
+    if np.any(res.width(np.unique(z)) <= 0):
+        res.message = "the fitted width is not positive at every height"
+        return res
+    res.ok = True
+    res.rms = float(np.sqrt(np.sum(wt * (res.velocity(a, z) - u) ** 2) / np.sum(wt)))
+    return res
+
+
 def literature_surface_centre(height, r_slit):
     """R_c at the surface from 1 - R_c/R_s = (H/R_s)^(5/2) [m]."""
     return r_slit * (1.0 - (height / r_slit) ** 2.5)

@@ -7,7 +7,8 @@ thermo columns of fix liquid/bridge and the run.json a deck writes. Grains are
 placed at random inside every bin (``grains_per_bin`` per bin and snapshot)
 and move with the erf velocity v_y = (V/2) erf((x - x_c)/W(z)) at their own
 position (``exact_velocity``; else at their bin's centre, so that the binned
-velocity field is known exactly). The bridge volumes of a snapshot at time t
+velocity field is known exactly), plus a Gaussian noise of ``velocity_noise`` V
+on each grain's v_y if asked (the rattling of real grains). The bridge volumes of a snapshot at time t
 are Q(x, z, t) at the bridge's position, the solution of the continuum equation
 with a known C (the tests' oracle solver) from a uniform Q0 on a grid
 ``fine_a`` x ``fine_z`` times finer than the bins, with the exact |gamma_dot|
@@ -72,6 +73,7 @@ class LinearSpec:
     bridges_per_bin_late: int = 0
     seed: int = 1
     exact_velocity: bool = True  # grains at the erf velocity of their own position
+    velocity_noise: float = 0.0  # Gaussian noise on each grain's v_y, in units of V (rattling)
     fine_a: int = 8              # Q made on a grid this much finer in x (exact_velocity) ...
     fine_z: int = 2              # ... and in z
     label: str = "synthetic"
@@ -292,6 +294,8 @@ def make_linear_run(outdir, spec=None, per_file=True, gz=False, fix_id="liquid",
         radius = 0.735e-3 + rng.random(n) * (0.925e-3 - 0.735e-3)
         ids = rng.permutation(n) + 1
         vy = spec.velocity(gx, gz_) if spec.exact_velocity else v.ravel()[gflat]
+        if spec.velocity_noise:
+            vy = vy + spec.velocity_noise * spec.wall_speed * rng.standard_normal(len(vy))
         gpos = np.column_stack([gx, gy, gz_])
         per_bin = spec.bridges_per_bin
         if spec.bridges_per_bin_late and 2 * step > spec.total_steps:

@@ -232,6 +232,61 @@ def test_refined_rate_keeps_the_peak_of_a_narrow_band(tmp_path):
     np.testing.assert_allclose(f["gamma_dot"][band, 1], exact[band], rtol=0.03)
 
 
+def test_rate_from_an_erf_band_has_no_noise_floor(tmp_path):
+    """v_y = (V/2) erf((x - x_c)/W(z)), W = 2.5 -> 5 mm over the height, with a noise of 5 %
+    of V on each grain (the rattling measured in the paper's sector; 1.7 % in the linear
+    cell), 4 x 4 grains per 2.5 x 1 mm bin and 1.25 mm velocity bins. Far from the band
+    (|x - x_c| > 15 mm, where the exact rate is below 1e-4 of the peak) the binned velocity's
+    differences leave a noise floor of several per cent of the peak rate; the fitted erf band
+    leaves below 0.5 %, and in the band its bin-averaged rate is the exact bin average of
+    |gamma_dot| within 3 % (median; 10 % at worst, measured 7 % at the bottom). The rest state (no band) falls back to the binned rate."""
+    from scipy.special import erf
+    rng = np.random.default_rng(3)
+    V, xc, H = 0.1, 0.025, 0.008
+
+    def width(z):
+        return 2.5e-3 + 2.5e-3 * z / H
+
+    def v_exact(x, z):
+        return 0.5 * V * erf((x - xc) / width(z))
+
+    rows = _lattice_atoms((0, 0), (0.05, H), 4, 2.5e-3, 1e-3, 0.004, v_exact)
+    rows[:, 6] += 0.05 * V * rng.standard_normal(len(rows))
+    rest = rows.copy()
+    rest[:, 6] = 0.0
+    write_dump(tmp_path / "a.dump", [(0, ATOMS, rest), (1, ATOMS, rows)], box=((0, 0.05), (0, 0.004), (0, H)))
+    got = {}
+    for src in ("bins", "erf"):
+        grid, res = bin_run(BinSettings(geometry="linear", rate_refine=2, rate_source=src, windows=[(0, 0), (1, 1)]),
+                            atoms=str(tmp_path / "a.dump"))
+        got[src] = res[1].fields["gamma_dot"]
+        if src == "erf":
+            assert res[1].fields["band_field"].ok
+            assert not res[0].fields["band_field"].ok
+            assert np.all(np.isfinite(res[0].fields["gamma_dot"]))
+    # exact bin average of |gamma_dot| (both components) on a fine sub-grid
+    ea, ez = grid.a_edges, grid.z_edges
+    xa = (np.arange(200) + 0.5) / 200
+    exact = np.zeros(grid.shape)
+    for i in range(grid.shape[0]):
+        for k in range(grid.shape[1]):
+            x = ea[i] + (ea[i + 1] - ea[i]) * xa
+            zz = ez[k] + (ez[k + 1] - ez[k]) * xa[::10]
+            X, Z = np.meshgrid(x, zz, indexing="ij")
+            h = 1e-7
+            gx = (v_exact(X + h, Z) - v_exact(X - h, Z)) / (2 * h)
+            gz = (v_exact(X, Z + h) - v_exact(X, Z - h)) / (2 * h)
+            exact[i, k] = np.hypot(gx, gz).mean()
+    peak = exact.max()
+    far = np.abs(grid.a_centres - xc) > 15e-3
+    assert np.all(exact[far] < 1e-4 * peak)
+    assert np.median(got["bins"][far]) > 0.02 * peak
+    assert np.max(got["erf"][far]) < 0.005 * peak
+    band = np.abs(grid.a_centres - xc) < 5e-3
+    rel = np.abs(got["erf"][band] / exact[band] - 1)
+    assert np.median(rel) < 0.03 and rel.max() < 0.10, rel
+
+
 def test_off_grid_snapshots_are_found():
     """A continued run's first step (495075, 636525) is off the dump grid (multiples of
     353625, and the shear's first step 24439): found with run.json's dump_every and, without

@@ -58,10 +58,37 @@ def test_linear_pipeline_end_to_end(tmp_path, linear_run, solver_binary):
     assert cmp_["residual_over_no_transport"] < 0.5
 
 
+def _c_of(run, out, solver, *opts):
+    s = pipeline.run_pipeline(pipeline.build_parser().parse_args(
+        [str(run), "--no-figures", "--no-c-of-z", "--solver", solver, "--out", str(out)] + list(opts)))
+    return s["continuum"]["C_mm2"]
+
+
+def test_c_from_the_erf_band_does_not_depend_on_the_bin_size_or_the_grains_rattling(tmp_path, solver_binary):
+    """As below, |gamma_dot| from the erf band fitted to the 1.25 mm velocity bins (the
+    default): C from 1.25 and 2.5 mm bins agrees within 6 % and with the generator's within
+    9 % (measured 6 %). With a noise of 5 % of V on each grain's velocity (the rattling
+    measured in the paper's sector at its fast setting; 1.7 % in the linear cell) C stays
+    within 10 % of the generator's (measured 7 %), while from the bins' differences it
+    collapses below a fifth of it (measured 0.0014 mm^2: their noise floor outside the band
+    draws liquid to the quieter bins, which the fit can only avoid with C -> 0)."""
+    spec = synthetic.LinearSpec(seed=7, bin_a=1.25e-3, grains_per_bin=4, bridges_per_bin=6,
+                                width0=4e-3, width1=3e-3, n_snapshots=9)
+    synthetic.make_linear_run(str(tmp_path / "run"), spec)
+    c125 = _c_of(tmp_path / "run", tmp_path / "p125", solver_binary, "--bin-width-mm", "1.25")
+    c25 = _c_of(tmp_path / "run", tmp_path / "p25", solver_binary)
+    assert c25 / c125 == pytest.approx(1.0, abs=0.06), (c25, c125)
+    assert c25 == pytest.approx(0.0675, rel=0.09) and c125 == pytest.approx(0.0675, rel=0.09), (c25, c125)
+    spec.velocity_noise = 0.05
+    synthetic.make_linear_run(str(tmp_path / "noisy"), spec)
+    assert _c_of(tmp_path / "noisy", tmp_path / "n_erf", solver_binary) == pytest.approx(0.0675, rel=0.10)
+    assert _c_of(tmp_path / "noisy", tmp_path / "n_bins", solver_binary, "--rate-from", "bins") < 0.2 * 0.0675
+
+
 def test_c_does_not_depend_on_the_bin_size(tmp_path, solver_binary):
     """Grains at the erf velocity of their own position, Q made on a grid 8 x finer with the
-    exact rate (W = 4..7 mm, as in the linear cell). With |gamma_dot| from 1.25 mm velocity
-    bins (--rate-bin-mm, the default), C from 1.25 and 2.5 mm bins agrees within 6 % (measured:
+    exact rate (W = 4..7 mm, as in the linear cell). With |gamma_dot| from the differences of
+    1.25 mm velocity bins (--rate-from bins), C from 1.25 and 2.5 mm bins agrees within 6 % (measured:
     5 %, what is left comes from binning Q itself) and with the generator's (6 %); from the
     2.5 mm bins' own velocity differences (the old rate) C comes out a further 5 % or more
     higher, its difference to the 1.25 mm bins more than twice as large (measured: 7 % more,
@@ -73,6 +100,7 @@ def test_c_does_not_depend_on_the_bin_size(tmp_path, solver_binary):
     for bw, rate_bin in (("1.25", "1.25"), ("2.5", "1.25"), ("2.5", "2.5")):
         s = pipeline.run_pipeline(pipeline.build_parser().parse_args(
             [str(tmp_path / "run"), "--no-figures", "--no-c-of-z", "--bin-width-mm", bw, "--rate-bin-mm", rate_bin,
+             "--rate-from", "bins",
              "--solver", solver_binary, "--out", str(tmp_path / ("p%s_%s" % (bw, rate_bin)))]))
         C[bw, rate_bin] = s["continuum"]["C_mm2"]
     assert C["2.5", "1.25"] / C["1.25", "1.25"] == pytest.approx(1.0, abs=0.06), C

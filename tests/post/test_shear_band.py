@@ -83,3 +83,51 @@ def test_command_line_on_synthetic_bins(tmp_path, linear_run_binned):
     assert "W ~ z^" in p.stdout
     missing = run_script("shear_band.py", tmp_path / "band.csv", "--csv", tmp_path / "x.csv")
     assert missing.returncode == 1 and "neither an x nor an r column" in missing.stderr
+
+
+def _band_field_data(rng, noise):
+    """A linear-cell-like field: centre 25 -> 23 mm, W 3 -> 8 mm (quadratic in z)."""
+    x = np.arange(0.3125e-3, 50e-3, 0.625e-3)
+    z = np.arange(0.5e-3, 19e-3, 1e-3)
+    X, Z = np.meshgrid(x, z, indexing="ij")
+    t = Z / z.max()
+    centre = 25e-3 - 2e-3 * t ** 2
+    width = 3e-3 + 5e-3 * t
+    v = shear_band.erf_profile(X, centre, width, -0.045, 0.045)
+    return X, Z, v + noise * rng.standard_normal(v.shape), centre, width
+
+
+def test_band_field_recovers_a_smooth_band_under_noise():
+    """One erf band with centre and ln W quadratic in z, fitted to the whole field with 5 %
+    (of V) noise on each point: centre within 0.2 mm at every height, W within 4 % on
+    average over the heights and 15 % at the ends (the least constrained: measured 11 % at the
+    bottom), the plateaus within 1 % of V. Without noise the fit is exact."""
+    rng = np.random.default_rng(5)
+    X, Z, v, centre, width = _band_field_data(rng, 0.05 * 0.09)
+    f = shear_band.fit_band_field(X, Z, v)
+    assert f.ok, f.message
+    np.testing.assert_allclose(f.centre(Z[0]), centre[0], atol=0.2e-3)
+    rel = f.width(Z[0]) / width[0] - 1
+    assert np.mean(np.abs(rel)) < 0.04 and np.max(np.abs(rel)) < 0.15, rel
+    assert f.params[6] == pytest.approx(-0.045, abs=0.0009)
+    assert f.params[7] == pytest.approx(0.045, abs=0.0009)
+
+
+def test_band_field_gradients_are_the_derivatives_of_its_velocity():
+    rng = np.random.default_rng(6)
+    X, Z, v, centre, width = _band_field_data(rng, 0.0)
+    f = shear_band.fit_band_field(X, Z, v)
+    np.testing.assert_allclose(f.width(Z[0]), width[0], rtol=1e-6)
+    np.testing.assert_allclose(f.centre(Z[0]), centre[0], atol=1e-9)
+    a, z, h = np.array([22e-3, 25e-3, 31e-3]), np.array([2e-3, 9e-3, 17e-3]), 1e-7
+    du_da, du_dz = f.gradients(a, z)
+    np.testing.assert_allclose(du_da, (f.velocity(a + h, z) - f.velocity(a - h, z)) / (2 * h), rtol=1e-5)
+    np.testing.assert_allclose(du_dz, (f.velocity(a, z + h) - f.velocity(a, z - h)) / (2 * h), rtol=1e-4,
+                               atol=1e-6 * np.abs(du_da).max())
+
+
+def test_band_field_refuses_a_field_without_band():
+    """A field at rest (the first snapshot) has no band: ok False with a message."""
+    X, Z, _, _, _ = _band_field_data(np.random.default_rng(1), 0.0)
+    f = shear_band.fit_band_field(X, Z, np.zeros_like(X))
+    assert not f.ok and "row" in f.message
