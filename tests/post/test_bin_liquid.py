@@ -302,3 +302,26 @@ def test_off_grid_snapshots_are_found():
     even = [int(v) for v in np.rint(np.linspace(0, 100000, 13))]
     assert bin_liquid.off_grid_steps(even) == []
     assert bin_liquid.off_grid_steps(sorted(even + [54321])) == [54321]
+
+
+def test_band_field_rate_of_a_circular_band_is_r_times_the_omega_gradient():
+    """A band omega(r, z) with R_c = 148 - 2 t mm and W = 3 + 3 t mm (t = z / 15 mm) on the
+    sector's 2.5 x 1 mm bins: each bin's rate is the r-weighted volume average of
+    r sqrt((d omega/dr)^2 + (d omega/dz)^2), checked against a brute-force average on 60 x 20
+    points per bin (2e-3, or 1e-4 of the peak in the tails; the function uses 12 x 4)."""
+    import shear_band
+    field = shear_band.BandField(params=np.array([0.148, -0.002, 0.0, 0.003, 0.003, 0.0, 0.1676, 0.0]),
+                                 z_scale=0.015, ok=True)
+    grid = Grid("circular", uniform_edges(0.1, 0.18, 2.5e-3), uniform_edges(0, 0.015, 1e-3), 0.0873)
+    got = bin_liquid.band_field_rate(grid, field)
+    ea, ez = grid.a_edges, grid.z_edges
+    for i in (10, 18, 19, 20, 24):
+        for k in (0, 7, 14):
+            r = ea[i] + (ea[i + 1] - ea[i]) * (np.arange(60) + 0.5) / 60
+            z = ez[k] + (ez[k + 1] - ez[k]) * (np.arange(20) + 0.5) / 20
+            R, Z = np.meshgrid(r, z, indexing="ij")
+            h = 1e-7
+            dr = (field.velocity(R + h, Z) - field.velocity(R - h, Z)) / (2 * h)
+            dz = (field.velocity(R, Z + h) - field.velocity(R, Z - h)) / (2 * h)
+            exact = np.sum(R * R * np.hypot(dr, dz)) / np.sum(R)
+            assert got[i, k] == pytest.approx(exact, rel=2e-3, abs=1e-4 * got.max()), (i, k)
