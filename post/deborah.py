@@ -108,7 +108,7 @@ def mu_for(de, rate, z, slope):
 
 def crossover_de(z, radius, c):
     """De at which the film flow's diffusivity (z - 1) R^2 / (3 z tau_eq) equals the shear's
-    C |gamma_dot| (physics.md): De_c = (z - 1) R^2 / (3 z C)."""
+    C |gamma_dot| (doc/physics.md section 3, "Rate dependence"): De_c = (z - 1) R^2 / (3 z C)."""
     return (z - 1.0) * radius ** 2 / (3.0 * z * c)
 
 
