@@ -44,9 +44,10 @@
 #   tools/paper_runs.sh post-linear OUT       post-processing only (also of an unfinished run:
 #   tools/paper_runs.sh post-circular OUT     every dump written so far is used)
 #   tools/paper_runs.sh post-sector OUT [C]   the pipeline on every sector run, with the continuum
-#                                             solved at C mm^2 (the linear cell's C; 0.0675) for the
-#                                             prediction; fig3 (M2 mean and sd, M1, prediction),
-#                                             trend of every run, band table by model
+#                                             solved at C mm^2 (the linear cell's C; default the
+#                                             paper's 0.0675) and, for another C, also at the paper's;
+#                                             fig3 (M2 mean and sd, M1, the predictions from a uniform
+#                                             start), trend of every run, band table by model
 #
 # Environment: NP_LINEAR (2) ranks for the linear runs; RUN_TIME_LIMIT (e.g. 55m,
 # empty: none) stops the circular runs after that time (timeout), keeping their
@@ -173,8 +174,10 @@ sector_runs() {  # turns
   wait
 }
 
-post_sector() {  # C [mm^2] of the continuum prediction
-  local c="$1" d m2=() m1=() pred=() pred_m=() trends=()
+post_sector() {  # C [mm^2] of the continuum prediction (and, if not the paper's, also the paper's)
+  local c="$1" d m2=() m1=() pred=() pred_m=() trends=() paper=0.0675
+  local second=(--label-prediction "continuum, C = $c mm\$^2\$, from the first window")
+  [ "$c" != "$paper" ] && second=(--label-prediction "continuum, C = $paper mm\$^2\$ (the paper's), from a uniform start")
   for d in "$OUT"/m2_s* "$OUT"/m1_s*; do
     [ -f "$d/run.json" ] || continue
     # shellcheck disable=SC2086
@@ -182,7 +185,14 @@ post_sector() {  # C [mm^2] of the continuum prediction
       | tee "$d/summary.txt"
     case "$(basename "$d")" in
       m2_*) m2+=("$d/post/profile.csv"); pred+=("$d/post/profile_C${c}_uniform.csv")
-            pred_m+=("$d/post/profile_C$c.csv")
+            if [ "$c" != "$paper" ]; then
+              # shellcheck disable=SC2086
+              "$PY" "$REPO_ROOT/post/pipeline.py" "$d" --out "$d/post_paperC" --compare-c-mm2 "$paper" \
+                --no-figures --no-c-of-z --no-progress ${SECTOR_POST_OPTS:-} > "$d/summary_paperC.txt"
+              pred_m+=("$d/post_paperC/profile_C${paper}_uniform.csv")
+            else
+              pred_m+=("$d/post/profile_C$c.csv")
+            fi
             trends+=(--run "M2 $(basename "$d")=$d/post/trend.csv") ;;
       m1_*) m1+=("$d/post/profile.csv"); trends+=(--run "M1 $(basename "$d")=$d/post/trend.csv") ;;
     esac
@@ -197,7 +207,7 @@ print("--r-inner-mm %g --r-slit-mm %g --r-outer-mm %g" % (r["r_inner"] * 1e3, r[
   [ ${#m1[@]} -gt 0 ] && m1_opts=(--m1 "${m1[@]}")
   "$PY" "$REPO_ROOT/post/figures.py" fig3 --m2 "${m2[@]}" "${m1_opts[@]}" \
     --prediction "${pred[@]}" --label-prediction "continuum, C = $c mm\$^2\$, from a uniform start" \
-    --prediction "${pred_m[@]}" --label-prediction "continuum, C = $c mm\$^2\$, from the first window" $radii \
+    --prediction "${pred_m[@]}" "${second[@]}" $radii \
     --title "sector, bridges above z = 3.4 mm, last window" --out "$OUT/fig3.png" --csv "$OUT/fig3.csv"
   "$PY" "$REPO_ROOT/post/figures.py" trend "${trends[@]}" --shear-label "shear [turns]" \
     --out "$OUT/trend.png"
