@@ -25,7 +25,7 @@ velocity is binned on N times finer bins in x (or r), |gamma_dot| taken there
 and averaged over the fine bins of each bin weighted by their grain counts (the
 same grains whose liquid the bin holds), so that a band a few bins wide keeps
 its peak rate; ``gamma_dot_coarse`` is the rate of the bins themselves.
-With ``--rate-from erf`` one erf band, its centre and log-width quadratic in z
+With ``--rate-from erf`` one erf band, its centre and width quadratic in z
 and one pair of plateaus (shear_band.fit_band_field), is fitted to the (fine)
 bins' velocity (v_y, or omega in the circular cell) of each window, weighted by
 their grains, and |gamma_dot| is its analytic rate averaged over each bin's
@@ -304,7 +304,7 @@ def combine_window(grid, index, bounds, atom_records, bridge_records, fine_recor
 
     ``fine_records`` (per-snapshot sums on the grid refined ``refine`` times in a) give
     |gamma_dot| from the finer velocity bins (see the module doc); ``rate_source`` 'erf'
-    takes it from the rows' erf fits."""
+    takes it from one erf band fitted to the window's velocity (window_rate)."""
     vol = grid.volumes()
     nan = np.full(grid.shape, np.nan)
     na_ = len(atom_records)
