@@ -16,6 +16,14 @@
 #   tools/paper_runs.sh stiffness OUT [DISP]  the linear cell at Young's moduli $YOUNGS
 #                                             (3e6 1e7 3e7: P/E over a factor of 10), DISP m (2);
 #                                             then C against P/E
+#   tools/paper_runs.sh settings OUT [DISP] [FAST]
+#                                             the linear cell at the deck's own (paper-like) default
+#                                             P = 100 Pa, V = 0.015 m/s (6x the steps per m) and at
+#                                             the fast setting with 1 % liquid over the *sample*
+#                                             volume ($LIQUID_SAMPLE of the solid volume), DISP m (2)
+#                                             each, against the fast setting at 1 % of the solid
+#                                             volume: FAST, a post-processed run of it at the same
+#                                             DISP and seeds (e.g. stiffness' E3e6), or run as OUT/fast
 #   tools/paper_runs.sh circular OUT [TURNS]  reduced circular ring (R = 10/20/32 mm,
 #                                             5 mm filling, ~3 200 grains), M2 and M1 side
 #                                             by side on one rank each, TURNS turns (3) at
@@ -54,7 +62,7 @@
 # dumps; YOUNGS (stiffness sweep); RATE_DE (0.03 0.1 0.3 1 3 10 30 100) and
 # RATE_CHECK_DE (1), RATE_CHECK_SPEED (0.045 m/s) for the rate sweep; RATE_SECTOR_DE
 # and RATE_SECTOR_M1 for its sector points; SECTOR_SEEDS
-# and LINEAR_SEEDS (seed:ins_seed pairs), SECTOR_JOBS, SECTOR_C and SECTOR_POST_OPTS (more pipeline options,
+# and LINEAR_SEEDS (seed:ins_seed pairs), LIQUID_SAMPLE (0.01724 = 0.01 / 0.58, the deck's phi_est), SECTOR_JOBS, SECTOR_C and SECTOR_POST_OPTS (more pipeline options,
 # e.g. --n-windows 3 for an unfinished run) for the sector; a run folder that
 # already has a final restart is not run again (delete it to rerun), one with
 # restart files of its shear (linear and sector) goes on from the newer one, so
@@ -62,7 +70,7 @@
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
-usage() { sed -n '2,60p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,/^set -e/{/^#/p}' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [ $# -ge 2 ] || usage
 WHAT="$1"; OUT="$2"
 mkdir -p "$OUT"
@@ -264,6 +272,26 @@ if r.get("De_c"): print("--de-c=%g" % r["De_c"])' "$OUT/paper.json" "$OUT/refere
     --csv "$OUT/rate_drawn.csv"
 }
 
+run_settings() {  # disp [fast]
+  local disp="$1" fast="${2:-}" d saved=("${LINEAR_VARS[@]}")
+  if [ -z "$fast" ]; then
+    fast="$OUT/fast"; mkdir -p "$fast"
+    run_linear "$fast" "$disp"
+    post_linear_dir "$fast"
+  fi
+  # the deck's own default (P = 100 Pa, V = 0.015 m/s): LINEAR_VARS without the fast setting
+  d="$OUT/default"; mkdir -p "$d"
+  LINEAR_VARS=(-var nthermo 400 -var nrestart 40)
+  run_linear "$d" "$disp"
+  LINEAR_VARS=("${saved[@]}")
+  post_linear_dir "$d"
+  d="$OUT/liquid_sample"; mkdir -p "$d"
+  run_linear "$d" "$disp" -var liquid "${LIQUID_SAMPLE:-0.01724}"
+  post_linear_dir "$d"
+  "$PY" "$REPO_ROOT/post/runs_table.py" "$fast" "$OUT/default" "$OUT/liquid_sample" --csv "$OUT/settings.csv" \
+    | tee "$OUT/settings.txt"
+}
+
 # The rate sweep's sector points (doc/split_bottom_cells.md, "The rate sweep"). Unlike the
 # linear cell the sector has capillary forces and gravity: each run has its own band, and the
 # limits must be cut at the same turns (post/run_view.py: run.json, liquid.txt up to the
@@ -338,7 +366,7 @@ print(" ".join(out))' "$ref/run.json"))
 }
 
 case "$WHAT" in
-  linear|linear-seeds|stiffness|circular|rate|sector|rate-sector) prepare_build ;;
+  linear|linear-seeds|stiffness|settings|circular|rate|sector|rate-sector) prepare_build ;;
   post-linear|post-circular|post-sector) ;;
   *) usage ;;
 esac
@@ -386,6 +414,9 @@ case "$WHAT" in
     done
     "$PY" "$REPO_ROOT/post/runs_table.py" "${dirs[@]}" --by youngs --extrapolate-rigid --csv "$OUT/stiffness.csv" \
       | tee "$OUT/stiffness.txt" ;;
+  settings)
+    fast=""; [ $# -ge 4 ] && fast="$(cd "$4" && pwd)"
+    run_settings "${3:-2}" "$fast" ;;
   circular)
     log "reduced circular ring, M2 and M1, ${3:-3} turns, in $OUT/circular_m{2,1}"
     for model in migration suction; do
