@@ -339,14 +339,16 @@ def combine_window(grid, index, bounds, atom_records, bridge_records, fine_recor
     fs = None
     if fine_records and refine > 1:
         fs = {k: sum(r[k] for r in fine_records.values()) for k in ATOM_SUMS}
+    fitted = False
     if rate_source != "bins" and na_:
         fit_grid, fit_fields = (refined(grid, refine), fine_velocity(fs)) if fs else (None, None)
-        f["gamma_dot"], f["band_field"] = window_rate(grid, f["velocity"], f["omega"], f["n_grains"],
-                                                      rate_source, fit_grid, fit_fields)
-        if not f["band_field"].ok and fs:
-            f["gamma_dot"] = refined_rate(grid, refine, fs, len(fine_records))
-    elif fs:
-        f["gamma_dot"] = refined_rate(grid, refine, fs, len(fine_records))
+        rate, f["band_field"] = window_rate(grid, f["velocity"], f["omega"], f["n_grains"],
+                                            rate_source, fit_grid, fit_fields)
+        fitted = f["band_field"].ok
+        if fitted:
+            f["gamma_dot"] = rate
+    if not fitted and fs:  # binned rate (also where the band fit failed: the state at rest)
+        f["gamma_dot"] = refined_rate(grid, refine, fs)
     return WindowResult(index, bounds, sorted(atom_records), sorted(bridge_records), f)
 
 
@@ -406,7 +408,7 @@ def fine_velocity(fine_sums):
     return v, om, fine_sums["n"]
 
 
-def refined_rate(grid, n, fine_sums, n_snapshots):
+def refined_rate(grid, n, fine_sums):
     """|gamma_dot| on the bins from the velocity of n times finer bins (see the module doc):
     grain-count weighted mean over each bin's fine bins of the fine-bin rate."""
     fine = refined(grid, n)
