@@ -27,6 +27,11 @@ single read of the run's dumps; fig2b alone reads the one snapshot it shows.
       Rate dependence: band depletion and the band/outside ratios of bridge liquid and
       bridge number vs De (log axis), from deborah.py table; M1 and M2 (mu = 0) as
       horizontal lines, runs at the same mu and speed (seeds) as mean and sd.
+  figures.py stiffness --fit FIT.json [--extra LABEL=CSV ...] --out stiffness.png
+      C (both definitions) vs P/E with the straight line runs_table.py --extrapolate-rigid
+      fitted and its intercept (rigid grains) with the standard error; error bars the
+      seeds' sd where the fit had one; --extra: other runs (runs_table.py CSV with
+      p_over_e) as open symbols, e.g. the paper-like default.
 Axes are in mm, volumes in mm^3.
 """
 
@@ -571,6 +576,61 @@ def fig2b(args):
     return {"bridges": int(len(vol)), "segments": len(segments), "markers": int(markers.sum())}
 
 
+# ------------------------------------------------------------- stiffness ---
+
+STIFFNESS_DEFINITIONS = (("C_liquid", "C0", "o", "bridge liquid per volume"), ("C_qb", "C3", "s", "Q_b"))
+
+
+def stiffness(args):
+    """C vs P/E, the rigid-grain line and its intercept (runs_table.py --fit-json)."""
+    import json
+    with open(args.fit) as fh:
+        fit = json.load(fh)
+    if not any(col in fit for col, _, _, _ in STIFFNESS_DEFINITIONS):
+        raise PostError("%s: no fit of C_liquid or C_qb (runs_table.py --extrapolate-rigid --fit-json)" % args.fit)
+    extras = []
+    for spec in args.extra:
+        if "=" not in spec:
+            raise PostError("--extra %r: expected LABEL=CSV" % spec)
+        label, path = spec.split("=", 1)
+        t = read_csv(path)
+        require_columns(t, ["p_over_e", "C_liquid", "C_qb"], path)
+        extras.append((label, t))
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
+    xmax = 0.0
+    for col, color, marker, what in STIFFNESS_DEFINITIONS:
+        f = fit.get(col)
+        if not f:
+            continue
+        x = 1e4 * np.asarray(f["p_over_e"], float)
+        y = np.asarray(f["C_mm2"], float)
+        xmax = max(xmax, float(x.max()))
+        sig = f.get("sigma_mm2")
+        ax.errorbar(x, y, yerr=None if sig is None else np.full_like(y, sig), fmt=marker, color=color, ms=6,
+                    capsize=3, label="C fitted to %s%s" % (what, "" if sig is None else " (bars: seeds' sd)"))
+        xl = np.array([0.0, 1.1 * x.max()])
+        ax.plot(xl, f["C0_mm2"] + f["slope_mm2"] * xl / 1e4, "-", color=color, lw=1)
+        se = f.get("se_mm2")
+        ax.errorbar([0.0], [f["C0_mm2"]], yerr=None if se is None or not math.isfinite(se) else [se], fmt="*",
+                    color=color, ms=11, capsize=4,
+                    label="rigid grains: %.3g%s mm$^2$" % (f["C0_mm2"], "" if se is None or not math.isfinite(se)
+                                                          else " $\\pm$ %.2g" % se))
+        for label, t in extras:
+            ok = np.isfinite(t["p_over_e"]) & np.isfinite(t[col])
+            ax.plot(1e4 * t["p_over_e"][ok], t[col][ok], marker, color=color, mfc="white", ms=7,
+                    label="%s (%s)" % (label, what))
+    ax.axhline(args.paper_c_mm2, color="0.3", ls="--", lw=1, label="paper: %g mm$^2$" % args.paper_c_mm2)
+    ax.set_xlim(-0.04 * 1.1 * xmax, 1.15 * xmax)
+    ax.set_ylim(bottom=0.0)
+    ax.set_xlabel("P / E  [10$^{-4}$]")
+    ax.set_ylabel("C  [mm$^2$]")
+    ax.set_title(args.title or "C against grain softness (linear cell)")
+    ax.legend(fontsize=7, loc="best")
+    fig.savefig(args.out, dpi=args.dpi)
+    plt.close(fig)
+
+
 # ------------------------------------------------------------------ CLI ---
 
 def build_parser():
@@ -580,8 +640,8 @@ def build_parser():
         description="Figures of the paper's kind (PNG), drawn from the tables of the pipeline: fig3 "
                     "(circular cell, liquid content vs distance from the outer wall, M2 vs M1), fig4 "
                     "(linear cell, Q_b vs x at several z, simulation vs continuum), fig2b (slice with "
-                    "the bridge network), trend, cost, c-of-z, rate (depletion vs De).")
-    sub = p.add_subparsers(dest="figure", required=True, metavar="{fig3,fig4,fig2b,trend,cost,c-of-z,rate}")
+                    "the bridge network), trend, cost, c-of-z, rate (depletion vs De), stiffness (C vs P/E).")
+    sub = p.add_subparsers(dest="figure", required=True, metavar="{fig3,fig4,fig2b,trend,cost,c-of-z,rate,stiffness}")
 
     f3 = sub.add_parser("fig3", formatter_class=fmt,
                         help="liquid content vs distance from the outer wall (circular)")
@@ -664,7 +724,14 @@ def build_parser():
     fr.add_argument("--title", help="figure title")
     fr.add_argument("--csv", help="also write the drawn points (film-flow runs) as CSV")
 
-    for sp_ in (f3, f4, f2, ft, fc, fz, fr):
+    fs = sub.add_parser("stiffness", formatter_class=fmt, help="C vs P/E and its rigid-grain extrapolation")
+    fs.add_argument("--fit", required=True, help="JSON of runs_table.py --extrapolate-rigid --fit-json")
+    fs.add_argument("--extra", action="append", default=[], metavar="LABEL=CSV",
+                    help="other runs (runs_table.py --csv, with p_over_e), drawn as open symbols; repeat")
+    fs.add_argument("--paper-c-mm2", type=float, default=0.0675, help="mark this C [mm^2]")
+    fs.add_argument("--title", help="figure title")
+
+    for sp_ in (f3, f4, f2, ft, fc, fz, fr, fs):
         sp_.add_argument("--out", required=True, help="output PNG")
         sp_.add_argument("--dpi", type=int, default=150, help="resolution of the PNG")
     return p
@@ -687,6 +754,8 @@ def run(argv=None):
         c_of_z_figure(args)
     elif args.figure == "rate":
         rate(args)
+    elif args.figure == "stiffness":
+        stiffness(args)
     else:
         fig2b(args)
     return args

@@ -13,7 +13,12 @@ last window), with the mean and scatter per group: e.g. a full ring against sect
 --by sector_angle.
 
 --extrapolate-rigid fits C linear in P/E (run.json's pressure over youngs) through the runs
-(a stiffness sweep) and prints C at P/E -> 0, rigid grains, with its standard error.
+(a stiffness sweep) and prints C at P/E -> 0, rigid grains, with its standard error: from
+the residual scatter of the line, or, with --seed-scatter SEEDS.csv (this tool's CSV of
+independent runs at one P/E and the same displacement), from the seeds' standard deviation
+taken as every point's error (with the line's chi^2 per degree of freedom, which says
+whether the points scatter more than the seeds do). --fit-json writes the fit (for
+figures.py stiffness).
 
 Example: runs_table.py out/seed1/linear_m2 out/seed2/linear_m2 out/seed3/linear_m2
 """
@@ -26,7 +31,7 @@ import sys
 
 import numpy as np
 
-from postutil import HelpFormatter, PostError, run_main, write_csv
+from postutil import HelpFormatter, PostError, read_csv, run_main, write_csv
 
 QUANTITIES = (("bridge_liquid_content", "C (bridge liquid) [mm^2]"), ("bridge_volume_mean", "C (Q_b) [mm^2]"))
 
@@ -60,7 +65,13 @@ def main(argv=None):
     p.add_argument("--extrapolate-rigid", action="store_true",
                    help="also fit C linear in P/E (run.json's pressure / youngs) over the runs and give C at "
                         "P/E -> 0 (rigid grains) with its standard error")
+    p.add_argument("--seed-scatter", metavar="CSV",
+                   help="with --extrapolate-rigid: this tool's CSV of seeds at one setting; their sd of C "
+                        "is every point's error")
+    p.add_argument("--fit-json", help="with --extrapolate-rigid: write the fit as JSON")
     args = p.parse_args(argv)
+    if (args.seed_scatter or args.fit_json) and not args.extrapolate_rigid:
+        raise PostError("--seed-scatter and --fit-json belong to --extrapolate-rigid")
     if args.band:
         return band_table(args)
     rows = []
@@ -76,6 +87,7 @@ def main(argv=None):
                      "res_qb": (byq.get("bridge_volume_mean") or {}).get("residual_over_no_transport"),
                      "depletion": (s.get("depletion") or {}).get("value"),
                      "bridges_first": cons.get("bridges_first"), "bridges_last": cons.get("bridges_last"),
+                     "p_over_e": pressure_over_youngs(s),
                      "shear": (s["windows"][-1].get("shear_text") if s.get("windows") else None)})
     fmt = lambda v, f="%.4g": (f % v) if v is not None and math.isfinite(v) else "n/a"  # noqa: E731
     print("%-28s %-22s %10s %8s %10s %8s %9s %s" % ("run", "sheared", "C_liq", "res", "C_Q_b", "res",
@@ -93,11 +105,14 @@ def main(argv=None):
             print("%s%s: %s mm^2, sd %s, standard error %s over %d run(s)"
                   % ("" if g is None else "%s = %s: " % (args.by, g), label, fmt(m), fmt(sd), fmt(se), len(sel)))
     if args.extrapolate_rigid:
-        rigid_extrapolation(rows, [load(r) for r in args.runs])
+        fit = rigid_extrapolation(rows, seed_sd(args.seed_scatter) if args.seed_scatter else None)
+        if args.fit_json:
+            with open(args.fit_json, "w") as fh:
+                json.dump(fit, fh, indent=1)
     if args.csv:
         write_csv(args.csv, {k: np.array([np.nan if r[k] is None else r[k] for r in rows], dtype=float)
                              for k in ("C_liquid", "C_qb", "res_liquid", "res_qb", "depletion", "bridges_first",
-                                       "bridges_last")})
+                                       "bridges_last", "p_over_e")})
     return 0
 
 
@@ -107,9 +122,17 @@ def run_setting(summary, key):
     return json.load(open(rs)).get(key) if rs and os.path.exists(rs) else None
 
 
-def linear_fit(x, y):
-    """Least squares y = c0 + a x: (c0, se of c0, a, se of a); the standard errors from the
-    residual scatter (NaN with fewer than 3 points)."""
+def pressure_over_youngs(summary):
+    """P/E of the run (run.json's pressure over youngs), or None."""
+    P, E = run_setting(summary, "pressure"), run_setting(summary, "youngs")
+    return float(P) / float(E) if P is not None and E else None
+
+
+def linear_fit(x, y, sigma=None):
+    """Least squares y = c0 + a x: (c0, se of c0, a, se of a, chi^2 per dof). Without sigma the
+    standard errors come from the residual scatter (NaN with fewer than 3 points) and chi^2 is
+    NaN; with sigma (every point's error) they are sigma's propagation, chi^2 = residuals over
+    sigma."""
     x, y = np.asarray(x, float), np.asarray(y, float)
     n = len(x)
     if n < 2 or np.ptp(x) == 0:
@@ -118,31 +141,51 @@ def linear_fit(x, y):
     sxx = float(np.sum((x - xm) ** 2))
     a = float(np.sum((x - xm) * (y - y.mean())) / sxx)
     c0 = float(y.mean() - a * xm)
-    if n < 3:
-        return c0, math.nan, a, math.nan
-    s2 = float(np.sum((y - c0 - a * x) ** 2)) / (n - 2)
-    return c0, math.sqrt(s2 * (1.0 / n + xm * xm / sxx)), a, math.sqrt(s2 / sxx)
+    rss = float(np.sum((y - c0 - a * x) ** 2))
+    chi2 = rss / sigma ** 2 / (n - 2) if sigma and n > 2 else math.nan
+    if sigma:
+        s2 = sigma ** 2
+    elif n < 3:
+        return c0, math.nan, a, math.nan, chi2
+    else:
+        s2 = rss / (n - 2)
+    return c0, math.sqrt(s2 * (1.0 / n + xm * xm / sxx)), a, math.sqrt(s2 / sxx), chi2
 
 
-def rigid_extrapolation(rows, summaries):
-    """C at P/E -> 0 for both definitions, from a straight line in P/E through the runs."""
-    pe = []
-    for s in summaries:
-        P, E = run_setting(s, "pressure"), run_setting(s, "youngs")
-        pe.append(float(P) / float(E) if P is not None and E else math.nan)
+def seed_sd(path):
+    """Standard deviation of C (both definitions) over the runs of a runs_table CSV."""
+    t = read_csv(path)
+    out = {}
+    for col in ("C_liquid", "C_qb"):
+        v = np.asarray(t.get(col, []), float)
+        v = v[np.isfinite(v)]
+        if len(v) < 2:
+            raise PostError("%s: %s of at least 2 runs needed for a scatter" % (path, col))
+        out[col] = float(v.std(ddof=1))
+    return out
+
+
+def rigid_extrapolation(rows, sigmas=None):
+    """C at P/E -> 0 for both definitions, from a straight line in P/E through the runs;
+    ``sigmas`` (per definition) the points' error from seeds, else the line's scatter."""
     out = {}
     for col, label in (("C_liquid", "C fitted to the bridge liquid per volume"), ("C_qb", "C fitted to Q_b")):
-        pts = [(x, r[col]) for x, r in zip(pe, rows) if math.isfinite(x) and r[col] is not None]
+        pts = [(r["p_over_e"], r[col]) for r in rows if r["p_over_e"] is not None and r[col] is not None]
         if len(pts) < 2:
             print("%s at P/E -> 0: n/a (needs 2 runs with run.json pressure and youngs)" % label)
             continue
         xs, ys = zip(*pts)
-        c0, se, a, se_a = linear_fit(xs, ys)
+        sigma = sigmas[col] if sigmas else None
+        c0, se, a, se_a, chi2 = linear_fit(xs, ys, sigma)
         fmt = lambda v: ("%.4g" % v) if math.isfinite(v) else "n/a"  # noqa: E731
+        err = ("; errors: the seeds' sd %s mm^2 per point, chi^2 per dof %s" % (fmt(sigma), fmt(chi2))
+               if sigma else "")
         print("%s at P/E -> 0 (rigid grains; linear in P/E over %d runs, P/E %.3g..%.3g): %s mm^2, "
-              "standard error %s; slope %s mm^2 per unit P/E (se %s)"
-              % (label, len(pts), min(xs), max(xs), fmt(c0), fmt(se), fmt(a), fmt(se_a)))
-        out[col] = {"C0_mm2": c0, "se_mm2": se, "slope_mm2": a, "slope_se_mm2": se_a, "runs": len(pts)}
+              "standard error %s; slope %s mm^2 per unit P/E (se %s)%s"
+              % (label, len(pts), min(xs), max(xs), fmt(c0), fmt(se), fmt(a), fmt(se_a), err))
+        out[col] = {"C0_mm2": c0, "se_mm2": se, "slope_mm2": a, "slope_se_mm2": se_a, "runs": len(pts),
+                    "sigma_mm2": sigma, "chi2_per_dof": chi2 if math.isfinite(chi2) else None,
+                    "p_over_e": list(xs), "C_mm2": list(ys)}
     return out
 
 

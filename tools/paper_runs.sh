@@ -15,7 +15,8 @@
 #                                             (post/runs_table.py)
 #   tools/paper_runs.sh stiffness OUT [DISP]  the linear cell at Young's moduli $YOUNGS
 #                                             (3e6 1e7 3e7: P/E over a factor of 10), DISP m (2);
-#                                             then C against P/E
+#                                             then C against P/E and at P/E -> 0 (stiffness.png),
+#                                             with error bars from the seeds of $SEEDS_DIR cut at DISP
 #   tools/paper_runs.sh settings OUT [DISP] [FAST]
 #                                             the linear cell at the deck's own (paper-like) default
 #                                             P = 100 Pa, V = 0.015 m/s (6x the steps per m) and at
@@ -60,7 +61,8 @@
 # Environment: NP_LINEAR (2) ranks for the linear runs; RUN_TIME_LIMIT (e.g. 55m,
 # empty: none) stops the circular runs after that time (timeout), keeping their
 # dumps; YOUNGS (stiffness sweep); RATE_DE (0.03 0.1 0.3 1 3 10 30 100) and
-# RATE_CHECK_DE (1), RATE_CHECK_SPEED (0.045 m/s) for the rate sweep; RATE_SECTOR_DE
+# SEEDS_DIR (a linear-seeds OUT) and EXTRA_RUNS ("LABEL=RUN_DIR ...", drawn as open
+# symbols) for the stiffness figure; RATE_CHECK_DE (1), RATE_CHECK_SPEED (0.045 m/s) for the rate sweep; RATE_SECTOR_DE
 # and RATE_SECTOR_M1 for its sector points; SECTOR_SEEDS
 # and LINEAR_SEEDS (seed:ins_seed pairs), LIQUID_SAMPLE (0.01724 = 0.01 / 0.58, the deck's phi_est), SECTOR_JOBS, SECTOR_C and SECTOR_POST_OPTS (more pipeline options,
 # e.g. --n-windows 3 for an unfinished run) for the sector; a run folder that
@@ -272,6 +274,33 @@ if r.get("De_c"): print("--de-c=%g" % r["De_c"])' "$OUT/paper.json" "$OUT/refere
     --csv "$OUT/rate_drawn.csv"
 }
 
+# C against P/E and its rigid-grain extrapolation (stiffness.txt, .csv, _fit.json, .png); the
+# points' error bars from SEEDS_DIR (a linear-seeds OUT: its seeds cut at DISP, post-processed
+# in OUT/seeds_at_DISP), other runs as open symbols from EXTRA_RUNS ("LABEL=RUN_DIR ...").
+run_stiffness_table() {  # disp run_dir...
+  local disp="$1" scatter=() extra=() spec s v; shift
+  if [ -n "${SEEDS_DIR:-}" ]; then
+    local views=()
+    for s in "$SEEDS_DIR"/seed*/; do
+      s="${s%/}"; [ -f "$s/run.json" ] || continue
+      v="$OUT/seeds_at_$disp/$(basename "$s")"
+      [ -f "$v/post/summary.json" ] || { rm -rf "$v"; "$PY" "$REPO_ROOT/post/run_view.py" "$s" "$v" --shear "$disp"
+                                         post_linear_dir "$v"; }
+      views+=("$v")
+    done
+    "$PY" "$REPO_ROOT/post/runs_table.py" "${views[@]}" --csv "$OUT/seeds_at_$disp.csv" | tee "$OUT/seeds_at_$disp.txt"
+    scatter=(--seed-scatter "$OUT/seeds_at_$disp.csv")
+  fi
+  for spec in ${EXTRA_RUNS:-}; do
+    "$PY" "$REPO_ROOT/post/runs_table.py" "${spec#*=}" --csv "$OUT/extra_${spec%%=*}.csv" > /dev/null
+    extra+=(--extra "${spec%%=*}=$OUT/extra_${spec%%=*}.csv")
+  done
+  "$PY" "$REPO_ROOT/post/runs_table.py" "$@" --by youngs --extrapolate-rigid "${scatter[@]}" \
+    --fit-json "$OUT/stiffness_fit.json" --csv "$OUT/stiffness.csv" | tee "$OUT/stiffness.txt"
+  "$PY" "$REPO_ROOT/post/figures.py" stiffness --fit "$OUT/stiffness_fit.json" "${extra[@]}" \
+    --title "C against P/E, linear cell, $disp m" --out "$OUT/stiffness.png"
+}
+
 run_settings() {  # disp [fast]
   local disp="$1" fast="${2:-}" d saved=("${LINEAR_VARS[@]}")
   if [ -z "$fast" ]; then
@@ -412,8 +441,7 @@ case "$WHAT" in
       post_linear_dir "$d"
       dirs+=("$d")
     done
-    "$PY" "$REPO_ROOT/post/runs_table.py" "${dirs[@]}" --by youngs --extrapolate-rigid --csv "$OUT/stiffness.csv" \
-      | tee "$OUT/stiffness.txt" ;;
+    run_stiffness_table "${3:-2}" "${dirs[@]}" ;;
   settings)
     fast=""; [ $# -ge 4 ] && fast="$(cd "$4" && pwd)"
     run_settings "${3:-2}" "$fast" ;;

@@ -81,3 +81,56 @@ def test_rigid_extrapolation_is_the_intercept_in_p_over_e(tmp_path):
             "P/E 3e-05..0.0003): %.4g mm^2, standard error %.4g" % (c0, se)) in out
     assert "C fitted to Q_b at P/E -> 0 (rigid grains; linear in P/E over 4 runs, P/E 3e-05..0.0003): 0.05 mm^2" \
         in out
+
+
+def stiffness_runs(tmp_path, points):
+    runs = []
+    for k, (P, E, c, cq) in enumerate(points):
+        d = tmp_path / ("E%d" % k)
+        runs.append(write_summary(d, 0.0873, 0.025, 0.006, 0.5, 0.5, 0.9, c_liquid=c, c_qb=cq))
+        rj = json.loads((d / "run.json").read_text())
+        rj.update(pressure=P, youngs=E)
+        (d / "run.json").write_text(json.dumps(rj))
+    return runs
+
+
+def test_rigid_extrapolation_with_the_seeds_scatter_and_its_figure(tmp_path):
+    """--seed-scatter: the seeds' sd is every point's error, so the intercept's standard error
+    is sd * sqrt(1/n + mean(x)^2 / Sxx) whatever the points' own scatter, and chi^2 per dof
+    compares the line's residuals with it; --fit-json feeds figures.py stiffness; the CSV has
+    P/E."""
+    import numpy as np
+    seeds = [write_summary(tmp_path / ("seed%d" % k), 0.0873, 0.025, 0.006, 0.5, 0.5, 0.9, c_liquid=c, c_qb=cq)
+             for k, (c, cq) in enumerate(((0.14, 0.10), (0.16, 0.12), (0.18, 0.11)))]
+    p = run_script("runs_table.py", *seeds, "--csv", str(tmp_path / "seeds.csv"))
+    assert p.returncode == 0, p.stderr
+    points = ((900, 3e6, 0.16, 0.11), (900, 1e7, 0.13, 0.09), (900, 3e7, 0.11, 0.085))
+    runs = stiffness_runs(tmp_path, points)
+    fit_json = tmp_path / "fit.json"
+    p = run_script("runs_table.py", *runs, "--extrapolate-rigid", "--seed-scatter", str(tmp_path / "seeds.csv"),
+                   "--fit-json", str(fit_json), "--csv", str(tmp_path / "st.csv"))
+    assert p.returncode == 0, p.stderr
+    x = np.array([P / E for P, E, _, _ in points])
+    y = np.array([c for _, _, c, _ in points])
+    sd = float(np.std([0.14, 0.16, 0.18], ddof=1))  # 0.02
+    (a, c0) = np.polyfit(x, y, 1)
+    se = sd * math.sqrt(1 / 3 + x.mean() ** 2 / np.sum((x - x.mean()) ** 2))
+    chi2 = float(np.sum((y - c0 - a * x) ** 2)) / sd ** 2 / (3 - 2)
+    fit = json.loads(fit_json.read_text())
+    assert math.isclose(fit["C_liquid"]["C0_mm2"], c0, rel_tol=1e-9)
+    assert math.isclose(fit["C_liquid"]["se_mm2"], se, rel_tol=1e-9)
+    assert math.isclose(fit["C_liquid"]["chi2_per_dof"], chi2, rel_tol=1e-9)
+    assert math.isclose(fit["C_qb"]["sigma_mm2"], 0.01, rel_tol=1e-9)
+    assert "errors: the seeds' sd 0.02 mm^2 per point, chi^2 per dof %.4g" % chi2 in p.stdout
+    assert [round(v, 12) for v in read_csv(str(tmp_path / "st.csv"))["p_over_e"]] == [round(v, 12) for v in x]
+    png = tmp_path / "stiffness.png"
+    p = run_script("figures.py", "stiffness", "--fit", str(fit_json), "--extra", "default=%s" % (tmp_path / "st.csv"),
+                   "--out", str(png))
+    assert p.returncode == 0, p.stderr
+    assert png.stat().st_size > 10000
+    # a fit without its flag, and a seeds table of one run, are refused with a message
+    p = run_script("runs_table.py", *runs, "--seed-scatter", str(tmp_path / "seeds.csv"))
+    assert p.returncode != 0 and "--extrapolate-rigid" in p.stderr
+    p = run_script("runs_table.py", seeds[0], "--csv", str(tmp_path / "one.csv"))
+    p = run_script("runs_table.py", *runs, "--extrapolate-rigid", "--seed-scatter", str(tmp_path / "one.csv"))
+    assert p.returncode != 0 and "at least 2 runs" in p.stderr
