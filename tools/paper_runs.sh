@@ -308,14 +308,14 @@ run_settings() {  # disp [fast]
     run_linear "$fast" "$disp"
     post_linear_dir "$fast"
   fi
+  d="$OUT/liquid_sample"; mkdir -p "$d"
+  run_linear "$d" "$disp" -var liquid "${LIQUID_SAMPLE:-0.01724}"
+  post_linear_dir "$d"
   # the deck's own default (P = 100 Pa, V = 0.015 m/s): LINEAR_VARS without the fast setting
   d="$OUT/default"; mkdir -p "$d"
   LINEAR_VARS=(-var nthermo 400 -var nrestart 40)
   run_linear "$d" "$disp"
   LINEAR_VARS=("${saved[@]}")
-  post_linear_dir "$d"
-  d="$OUT/liquid_sample"; mkdir -p "$d"
-  run_linear "$d" "$disp" -var liquid "${LIQUID_SAMPLE:-0.01724}"
   post_linear_dir "$d"
   "$PY" "$REPO_ROOT/post/runs_table.py" "$fast" "$OUT/default" "$OUT/liquid_sample" --csv "$OUT/settings.csv" \
     | tee "$OUT/settings.txt"
