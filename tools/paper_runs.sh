@@ -12,7 +12,8 @@
 #                                             insertion seeds of $LINEAR_SEEDS), one after the
 #                                             other, each post-processed;
 #                                             then C of each definition with its scatter
-#                                             (post/runs_table.py)
+#                                             (post/runs_table.py), and C over successive
+#                                             $C_INTERVAL (2) m of each run (post/c_intervals.py)
 #   tools/paper_runs.sh stiffness OUT [DISP]  the linear cell at Young's moduli $YOUNGS
 #                                             (3e6 1e7 3e7: P/E over a factor of 10), DISP m (2);
 #                                             then C against P/E and at P/E -> 0 (stiffness.png),
@@ -138,6 +139,11 @@ post_linear_dir() {  # run_dir
   # shellcheck disable=SC2046
   "$PY" "$REPO_ROOT/post/pipeline.py" "$1" "${LINEAR_POST[@]}" $(legacy_opts "$1" linear) \
     --solver "$BUILD_DIR/liquid-continuum" | tee "$1/summary.txt"
+}
+
+c_intervals_dir() {  # run_dir: C over successive C_INTERVAL (2) m of the shear (is C constant?)
+  "$PY" "$REPO_ROOT/post/c_intervals.py" "$1" --every "${C_INTERVAL:-2}" --csv "$1/c_intervals.csv" -- \
+    "${LINEAR_POST[@]}" --solver "$BUILD_DIR/liquid-continuum" | tee "$1/c_intervals.txt"
 }
 
 post_circular() {
@@ -430,6 +436,7 @@ case "$WHAT" in
       d="$OUT/seed$k"; mkdir -p "$d"
       run_linear "$d" "${4:-8}" -var seed "${pair%%:*}" -var ins_seed "${pair##*:}"
       post_linear_dir "$d"
+      c_intervals_dir "$d"
       dirs+=("$d")
     done
     "$PY" "$REPO_ROOT/post/runs_table.py" "${dirs[@]}" --csv "$OUT/runs.csv" | tee "$OUT/runs.txt" ;;

@@ -323,6 +323,7 @@ def make_linear_run(outdir, spec=None, per_file=True, gz=False, fix_id="liquid",
                                 "lx": spec.lx, "ly": spec.ly, "height": spec.lz, "slit": spec.x_c,
                                 "speed": spec.wall_speed, "dt": spec.dt,
                                 "shear_per_step": spec.dt * spec.wall_speed, "shear_unit": "m",
+                                "first_shear_step": int(steps[0]),
                                 "fix_id": fix_id, "atoms_dump": os.path.basename(atoms_w.pattern),
                                 "bridges_dump": os.path.basename(bridges_w.pattern),
                                 "log": "log.liggghts"})

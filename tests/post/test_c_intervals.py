@@ -1,0 +1,57 @@
+"""c_intervals.py: C fitted over successive intervals of the shear. On a synthetic run made
+with one C, every interval must give that C back (the tool adds nothing of its own), and the
+intervals must be cut at the run's snapshots as documented."""
+
+import json
+
+import pytest
+
+import c_intervals
+import synthetic
+from conftest import run_script
+from postutil import read_csv
+
+
+def test_every_interval_of_a_constant_c_run_gives_that_c(tmp_path, solver_binary):
+    """A run made with C = 0.0675 mm^2 over 2 m (13 snapshots; depletion 39 % at the end): the
+    two 1 m intervals, each solved from its own first snapshot, give C within 12 % of it and
+    of each other (measured: 0.0717 and 0.0710, 6 % above the generator as the whole-run
+    fit), and the table has both definitions."""
+    spec = synthetic.LinearSpec(seed=11, bin_a=1.25e-3, grains_per_bin=4, bridges_per_bin=6,
+                                width0=4e-3, width1=3e-3, n_snapshots=13, total_steps=100000)
+    run = tmp_path / "run"
+    synthetic.make_linear_run(str(run), spec)
+    shear = spec.total_steps * spec.dt * spec.wall_speed  # 2 m
+    csv = tmp_path / "ci.csv"
+    p = run_script("c_intervals.py", str(run), "--every", "%g" % (shear / 2), "--windows-per-interval", "4",
+                   "--csv", str(csv), "--", "--solver", solver_binary)
+    assert p.returncode == 0, p.stderr
+    print(p.stdout)
+    t = read_csv(str(csv))
+    assert list(t["shear_from"]) == pytest.approx([0.0, shear / 2])
+    for c in t["C_liquid"]:
+        assert c == pytest.approx(0.0675, rel=0.12)
+    assert t["C_liquid"][1] / t["C_liquid"][0] == pytest.approx(1.0, abs=0.12)
+    assert all(r < 1.0 for r in t["res_liquid"])
+    # each interval's own pipeline output, solved from the interval's first snapshot
+    s = json.loads((run / "post_intervals" / ("%g_%g" % (shear / 2, shear)) / "summary.json").read_text())
+    assert s["windows"][0]["steps"] == [6 * 100000 // 12, 6 * 100000 // 12]
+
+
+def test_intervals_are_cut_at_the_snapshots():
+    rs = {"first_shear_step": 100, "shear_per_step": 0.01}
+    steps = [100 + 10 * k for k in range(21)]  # 0 .. 2.0 m every 0.1 m
+    assert c_intervals.intervals(rs, steps, 0.5) == [(0.0, 0.5), (0.5, 1.0), (1.0, 1.5), (1.5, 2.0)]
+    # a last dump one spacing short of the end still closes the last interval
+    assert c_intervals.intervals(rs, steps[:-1], 1.0) == [(0.0, 1.0), (1.0, 2.0)]
+    w = c_intervals.interval_windows(steps, rs, 0.5, 1.0, 3)
+    assert w.split(",")[0] == "150:150"  # the interval's first snapshot alone
+    assert c_intervals.interval_windows(steps, rs, 0.5, 0.6, 3) is None  # 2 snapshots only
+
+
+def test_a_run_without_first_shear_step_is_refused(tmp_path):
+    run = tmp_path / "r"
+    run.mkdir()
+    (run / "run.json").write_text(json.dumps({"geometry": "linear"}))
+    p = run_script("c_intervals.py", str(run), "--every", "1")
+    assert p.returncode != 0 and "first_shear_step" in p.stderr
