@@ -32,6 +32,9 @@ single read of the run's dumps; fig2b alone reads the one snapshot it shows.
       fitted and its intercept (rigid grains) with the standard error; error bars the
       seeds' sd where the fit had one; --extra: other runs (runs_table.py CSV with
       p_over_e) as open symbols, e.g. the paper-like default.
+  figures.py c-intervals --csv c_intervals.csv [...] --out c_intervals.png
+      C of both definitions fitted over successive intervals of the shear (c_intervals.py),
+      one CSV per run; several runs as their mean and sd per interval.
 Axes are in mm, volumes in mm^3.
 """
 
@@ -631,6 +634,48 @@ def stiffness(args):
     plt.close(fig)
 
 
+# ----------------------------------------------------------- C intervals ---
+
+def c_intervals_figure(args):
+    """C per shear interval (c_intervals.py CSVs), runs as mean and sd per interval."""
+    tables = []
+    for path in args.csv:
+        t = read_csv(path)
+        require_columns(t, ["shear_from", "shear_to", "C_liquid", "C_qb"], path)
+        tables.append(t)
+    keys = sorted({(float(a), float(b)) for t in tables for a, b in zip(t["shear_from"], t["shear_to"])})
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
+    drawn = {"shear_from": [k[0] for k in keys], "shear_to": [k[1] for k in keys]}
+    for col, color, marker, what in STIFFNESS_DEFINITIONS:
+        mean, sd, n = [], [], []
+        for lo, hi in keys:
+            v = np.array([t[col][k] for t in tables for k in range(len(t[col]))
+                          if float(t["shear_from"][k]) == lo and float(t["shear_to"][k]) == hi], float)
+            v = v[np.isfinite(v)]
+            mean.append(float(v.mean()) if len(v) else math.nan)
+            sd.append(float(v.std(ddof=1)) if len(v) > 1 else math.nan)
+            n.append(len(v))
+        mid = [0.5 * (lo + hi) for lo, hi in keys]
+        half = [0.5 * (hi - lo) for lo, hi in keys]
+        err = np.array(sd)
+        ax.errorbar(mid, mean, xerr=half, yerr=np.where(np.isfinite(err), err, 0.0) if np.isfinite(err).any() else None,
+                    fmt=marker, color=color, ms=6, capsize=3,
+                    label="C fitted to %s (%d run%s%s)" % (what, max(n), "s" if max(n) > 1 else "",
+                                                           ": mean, sd" if max(n) > 1 else ""))
+        drawn[col], drawn[col + "_sd"], drawn[col + "_runs"] = mean, sd, n
+    ax.axhline(args.paper_c_mm2, color="0.3", ls="--", lw=1, label="paper: %g mm$^2$" % args.paper_c_mm2)
+    ax.set_ylim(bottom=0.0)
+    ax.set_xlabel("shear interval [%s]" % args.shear_unit)
+    ax.set_ylabel("C  [mm$^2$]")
+    ax.set_title(args.title or "C fitted over successive intervals of the shear")
+    ax.legend(fontsize=8, loc="best")
+    fig.savefig(args.out, dpi=args.dpi)
+    plt.close(fig)
+    if args.table_out:
+        write_csv(args.table_out, {k: np.array(v, float) for k, v in drawn.items()})
+
+
 # ------------------------------------------------------------------ CLI ---
 
 def build_parser():
@@ -641,7 +686,7 @@ def build_parser():
                     "(circular cell, liquid content vs distance from the outer wall, M2 vs M1), fig4 "
                     "(linear cell, Q_b vs x at several z, simulation vs continuum), fig2b (slice with "
                     "the bridge network), trend, cost, c-of-z, rate (depletion vs De), stiffness (C vs P/E).")
-    sub = p.add_subparsers(dest="figure", required=True, metavar="{fig3,fig4,fig2b,trend,cost,c-of-z,rate,stiffness}")
+    sub = p.add_subparsers(dest="figure", required=True, metavar="{fig3,fig4,fig2b,trend,cost,c-of-z,rate,stiffness,c-intervals}")
 
     f3 = sub.add_parser("fig3", formatter_class=fmt,
                         help="liquid content vs distance from the outer wall (circular)")
@@ -731,7 +776,14 @@ def build_parser():
     fs.add_argument("--paper-c-mm2", type=float, default=0.0675, help="mark this C [mm^2]")
     fs.add_argument("--title", help="figure title")
 
-    for sp_ in (f3, f4, f2, ft, fc, fz, fr, fs):
+    fi = sub.add_parser("c-intervals", formatter_class=fmt, help="C over successive intervals of the shear")
+    fi.add_argument("--csv", nargs="+", required=True, help="c_intervals.py CSV of each run")
+    fi.add_argument("--shear-unit", default="m", help="unit of the shear axis")
+    fi.add_argument("--paper-c-mm2", type=float, default=0.0675, help="mark this C [mm^2]")
+    fi.add_argument("--title", help="figure title")
+    fi.add_argument("--table-out", help="also write the drawn means and sds as CSV")
+
+    for sp_ in (f3, f4, f2, ft, fc, fz, fr, fs, fi):
         sp_.add_argument("--out", required=True, help="output PNG")
         sp_.add_argument("--dpi", type=int, default=150, help="resolution of the PNG")
     return p
@@ -756,6 +808,8 @@ def run(argv=None):
         rate(args)
     elif args.figure == "stiffness":
         stiffness(args)
+    elif args.figure == "c-intervals":
+        c_intervals_figure(args)
     else:
         fig2b(args)
     return args

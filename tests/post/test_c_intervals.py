@@ -55,3 +55,24 @@ def test_a_run_without_first_shear_step_is_refused(tmp_path):
     (run / "run.json").write_text(json.dumps({"geometry": "linear"}))
     p = run_script("c_intervals.py", str(run), "--every", "1")
     assert p.returncode != 0 and "first_shear_step" in p.stderr
+
+
+def test_c_intervals_figure_gives_the_runs_mean_and_sd(tmp_path):
+    """figures.py c-intervals: per interval the mean and sd over the runs' CSVs (a run
+    without an interval does not count there)."""
+    from postutil import write_csv
+    import numpy as np
+    a, b = tmp_path / "a.csv", tmp_path / "b.csv"
+    write_csv(str(a), {"shear_from": np.array([0.0, 2.0]), "shear_to": np.array([2.0, 4.0]),
+                       "C_liquid": np.array([0.15, 0.07]), "C_qb": np.array([0.11, 0.05])})
+    write_csv(str(b), {"shear_from": np.array([0.0]), "shear_to": np.array([2.0]),
+                       "C_liquid": np.array([0.13]), "C_qb": np.array([0.09])})
+    drawn = tmp_path / "drawn.csv"
+    p = run_script("figures.py", "c-intervals", "--csv", str(a), str(b), "--out", str(tmp_path / "ci.png"),
+                   "--table-out", str(drawn))
+    assert p.returncode == 0, p.stderr
+    t = read_csv(str(drawn))
+    assert list(t["C_liquid"]) == pytest.approx([0.14, 0.07])
+    assert t["C_qb_sd"][0] == pytest.approx(np.std([0.11, 0.09], ddof=1))
+    assert list(t["C_liquid_runs"]) == [2, 1]
+    assert (tmp_path / "ci.png").stat().st_size > 10000
