@@ -11,7 +11,9 @@ rate of that interval) would give the same C within the scatter. This tool runs
 post/pipeline.py once per interval (``--windows``: the snapshot at the interval's start
 alone, then the rest of the interval in N - 1 windows of equal count; tables only, into
 RUN/post_intervals/<from>_<to>) and prints C of both definitions, the relative residuals
-and the depletion at the interval's end; --csv writes the table. Options after ``--`` go
+and the depletion at the interval's end, with the range of C over which the residual stays
+within --tolerance (5 %) of its minimum (how well the interval determines C); --csv
+writes the table. Options after ``--`` go
 to the pipeline (e.g. the linear cell's --z-range-mm 0:19 --bin-height-mm 2 --solver
 build/liquid-continuum). The shear is in the run's unit (run.json: m or turns).
 
@@ -25,10 +27,12 @@ import math
 import os
 import sys
 
+import numpy as np
+
 import bin_liquid
 import dumpio
 import pipeline
-from postutil import HelpFormatter, PostError, run_main, write_csv
+from postutil import HelpFormatter, PostError, read_csv, run_main, write_csv
 from runinfo import read_run_settings
 
 QUANTITIES = (("bridge_liquid_content", "C_liquid", "res_liquid"), ("bridge_volume_mean", "C_qb", "res_qb"))
@@ -55,6 +59,29 @@ def interval_windows(steps, settings, lo, hi, n):
     if len(sel) < n:
         return None
     return pipeline.initial_snapshot_windows(sel, n)
+
+
+def cost_range(profile_csv, tolerance):
+    """C range [mm^2] over which the fit's relative residual stays within (1 + tolerance)
+    of its minimum, from the cost profile (liquid-continuum --profile), interpolated in
+    log C; (None, None) without a profile. An end at the profile's edge is that edge."""
+    if not profile_csv or not os.path.exists(profile_csv):
+        return None, None
+    t = read_csv(profile_csv)
+    c, r = np.log(np.asarray(t["C_mm2"], float)), np.asarray(t["relative_rms_residual"], float)
+    k = int(np.argmin(r))
+    limit = r[k] * (1.0 + tolerance)
+
+    def crossing(step):
+        j = k
+        while 0 <= j + step < len(r) and r[j + step] <= limit:
+            j += step
+        if not 0 <= j + step < len(r):
+            return float(np.exp(c[j]))
+        a, b = j, j + step  # r[a] <= limit < r[b]
+        f = (limit - r[a]) / (r[b] - r[a])
+        return float(np.exp(c[a] + f * (c[b] - c[a])))
+    return crossing(-1), crossing(+1)
 
 
 def intervals(settings, steps, every):
@@ -85,6 +112,8 @@ def main(argv=None):
     p.add_argument("--every", type=float, required=True, help="interval length in the run's shear unit")
     p.add_argument("--windows-per-interval", type=int, default=5,
                    help="windows of each interval, the first being its first snapshot")
+    p.add_argument("--tolerance", type=float, default=0.05,
+                   help="C range printed: where the relative residual is within this fraction of its minimum")
     p.add_argument("--csv", help="also write the table as CSV")
     args = p.parse_args(argv)
     rs = read_run_settings(args.run_dir)
@@ -109,20 +138,23 @@ def main(argv=None):
         for q, c, r in QUANTITIES:
             fit = (s.get("continuum_by_quantity") or {}).get(q) or {}
             row[c], row[r] = fit.get("C_mm2"), fit.get("residual_over_no_transport")
+            row[c + "_lo"], row[c + "_hi"] = cost_range(fit.get("profile"), args.tolerance)
         rows.append(row)
     unit = rs.get("shear_unit", "")
     fmt = lambda v, f="%.4g": (f % v) if v is not None and math.isfinite(v) else "n/a"  # noqa: E731
-    print("%-16s %10s %6s %10s %6s %8s" % ("shear [%s]" % unit, "C_liq", "res", "C_Q_b", "res", "deplet."))
+    rng = lambda r, c: "%s..%s" % (fmt(r[c + "_lo"], "%.2g"), fmt(r[c + "_hi"], "%.2g"))  # noqa: E731
+    print("%-12s %9s %13s %6s %9s %13s %6s %8s" % ("shear [%s]" % unit, "C_liq", "range", "res", "C_Q_b",
+                                                  "range", "res", "deplet."))
     for r in rows:
-        print("%-16s %10s %6s %10s %6s %7s%%" % (
-            "%g-%g" % (r["shear_from"], r["shear_to"]), fmt(r["C_liquid"]), fmt(r["res_liquid"], "%.2f"),
-            fmt(r["C_qb"]), fmt(r["res_qb"], "%.2f"),
+        print("%-12s %9s %13s %6s %9s %13s %6s %7s%%" % (
+            "%g-%g" % (r["shear_from"], r["shear_to"]), fmt(r["C_liquid"]), rng(r, "C_liquid"),
+            fmt(r["res_liquid"], "%.2f"), fmt(r["C_qb"]), rng(r, "C_qb"), fmt(r["res_qb"], "%.2f"),
             fmt(None if r["depletion"] is None else 100 * r["depletion"], "%.1f")))
+    print("(range: C [mm^2] where the relative residual is within %g %% of its minimum)" % (100 * args.tolerance))
     if args.csv:
-        import numpy as np
         write_csv(args.csv, {k: np.array([math.nan if r[k] is None else r[k] for r in rows], float)
-                             for k in ("shear_from", "shear_to", "C_liquid", "res_liquid", "C_qb", "res_qb",
-                                       "depletion")})
+                             for k in ("shear_from", "shear_to", "C_liquid", "C_liquid_lo", "C_liquid_hi",
+                                       "res_liquid", "C_qb", "C_qb_lo", "C_qb_hi", "res_qb", "depletion")})
     return 0
 
 

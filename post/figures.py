@@ -659,10 +659,15 @@ def c_intervals_figure(args):
         mid = [0.5 * (lo + hi) for lo, hi in keys]
         half = [0.5 * (hi - lo) for lo, hi in keys]
         err = np.array(sd)
-        ax.errorbar(mid, mean, xerr=half, yerr=np.where(np.isfinite(err), err, 0.0) if np.isfinite(err).any() else None,
-                    fmt=marker, color=color, ms=6, capsize=3,
+        yerr, bars = (np.where(np.isfinite(err), err, 0.0) if np.isfinite(err).any() else None), ": mean, sd"
+        if len(tables) == 1 and col + "_lo" in tables[0]:  # one run: the range its cost profile allows
+            t = tables[0]
+            yerr = np.vstack([np.clip(t[col] - t[col + "_lo"], 0, None), np.clip(t[col + "_hi"] - t[col], 0, None)])
+            yerr = np.where(np.isfinite(yerr), yerr, 0.0)
+            bars = ": bars where the residual is within 5 % of its minimum"
+        ax.errorbar(mid, mean, xerr=half, yerr=yerr, fmt=marker, color=color, ms=6, capsize=3,
                     label="C fitted to %s (%d run%s%s)" % (what, max(n), "s" if max(n) > 1 else "",
-                                                           ": mean, sd" if max(n) > 1 else ""))
+                                                           bars if max(n) > 1 or yerr is not None else ""))
         drawn[col], drawn[col + "_sd"], drawn[col + "_runs"] = mean, sd, n
     ax.axhline(args.paper_c_mm2, color="0.3", ls="--", lw=1, label="paper: %g mm$^2$" % args.paper_c_mm2)
     ax.set_ylim(bottom=0.0)

@@ -76,3 +76,21 @@ def test_c_intervals_figure_gives_the_runs_mean_and_sd(tmp_path):
     assert t["C_qb_sd"][0] == pytest.approx(np.std([0.11, 0.09], ddof=1))
     assert list(t["C_liquid_runs"]) == [2, 1]
     assert (tmp_path / "ci.png").stat().st_size > 10000
+
+
+def test_cost_range_interpolates_the_residual_in_log_c(tmp_path):
+    """The C range where the residual stays within 5 % of its minimum: a parabola in log C
+    with its minimum 0.5 at C = 0.1 mm^2 and r = 0.5 + 0.5 u^2 (u = log10(C / 0.1)) crosses
+    0.525 at u = +-sqrt(0.05); a profile that never rises enough ends at its edge."""
+    import numpy as np
+    from postutil import write_csv
+    c = np.logspace(-3, 1, 33)
+    u = np.log10(c / 0.1)
+    p = tmp_path / "cost.csv"
+    write_csv(str(p), {"C_mm2": c, "relative_rms_residual": 0.5 + 0.5 * u * u})
+    lo, hi = c_intervals.cost_range(str(p), 0.05)
+    w = np.sqrt(0.05)
+    assert lo == pytest.approx(0.1 * 10 ** -w, rel=0.03) and hi == pytest.approx(0.1 * 10 ** w, rel=0.03)
+    write_csv(str(p), {"C_mm2": c, "relative_rms_residual": np.where(c < 0.1, 0.5, 0.5 + 0.5 * u * u)})
+    assert c_intervals.cost_range(str(p), 0.05)[0] == pytest.approx(1e-3)
+    assert c_intervals.cost_range(None, 0.05) == (None, None)
