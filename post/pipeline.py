@@ -21,7 +21,9 @@ Steps:
                      definition), each with its cost profile (cost_<q>.csv, cost.png);
                      C(z) row by row (c_of_z.csv, c_of_z.png)
   4. figures      -> fig4.png (linear; the continuum's own Q_b: the fitted q over the
-                     initial window's bridge number density) or fig3.png (circular),
+                     initial window's bridge number density) and fig4_Qb.png (the paper's
+                     Fig. 4: Q_b and the continuum solved for Q_b at the C fitted to it),
+                     or fig3.png (circular),
                      fig2b.png, trend.png
   5. summary      -> printed and summary.json (depletion, both C, conservation and
                      the bridge count at the start and the end from the fix's output)
@@ -518,13 +520,19 @@ def draw_figures(args, st, s, out, bins_csv, atoms, bridges):
                          "--out", os.path.join(out, "c_of_z.png")])
             s["outputs"]["c_of_z_png"] = os.path.join(out, "c_of_z.png")
     if st.geometry == "linear":
-        def fig4(cont_csv, C, png):
+        def fig4(cont_csv, C, png, quantity=args.fit_quantity):
             fa = ["fig4", "--bins", bins_csv, "--initial", "--label", label, "--out", png]
             if cont_csv:
-                fa += ["--continuum", cont_csv, "--continuum-quantity", args.fit_quantity, "--c-mm2", "%.4g" % C]
+                fa += ["--continuum", cont_csv, "--continuum-quantity", quantity, "--c-mm2", "%.4g" % C]
             figures.run(fa)
         fig4(c["output"] if c else None, c["C_mm2"] if c else None, os.path.join(out, "fig4.png"))
         s["outputs"]["fig4"] = os.path.join(out, "fig4.png")
+        # the paper's Fig. 4: Q_b and its own continuum at the C fitted to Q_b
+        qb = (s.get("continuum_by_quantity") or {}).get("bridge_volume_mean")
+        if qb and args.fit_quantity != "bridge_volume_mean" and qb.get("output"):
+            png = os.path.join(out, "fig4_Qb.png")
+            fig4(qb["output"], qb["C_mm2"], png, "bridge_volume_mean")
+            s["outputs"]["fig4_qb"] = png
         cmp_ = s.get("continuum_compare")
         if cmp_:
             png = os.path.join(out, "fig4_C%g.png" % cmp_["C_mm2"])

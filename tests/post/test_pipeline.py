@@ -44,7 +44,7 @@ def test_linear_pipeline_end_to_end(tmp_path, linear_run, solver_binary):
     for name in ("bins.csv", "bins.png", "band.csv", "band.png", "continuum.csv", "continuum.json",
                  "cost_bridge_liquid_content.csv", "cost_bridge_volume_mean.csv", "cost.png",
                  "c_of_z_bridge_liquid_content.csv", "c_of_z.png", "trend.csv", "trend.png",
-                 "fig4.png", "fig2b.png", "fig4_C0.0675.png"):
+                 "fig4.png", "fig4_Qb.png", "fig2b.png", "fig4_C0.0675.png"):
         assert (out / name).stat().st_size > 100, name
     assert "C fitted to Q_b" in p.stdout and "C fitted to bridge liquid per volume" in p.stdout
     assert "mm^2" in p.stdout and "depletion" in p.stdout and "f_liquid" in p.stdout
