@@ -62,7 +62,7 @@
 # Environment: NP_LINEAR (2) ranks for the linear runs; RUN_TIME_LIMIT (e.g. 55m,
 # empty: none) stops the circular runs after that time (timeout), keeping their
 # dumps; YOUNGS (stiffness sweep); RATE_DE (0.03 0.1 0.3 1 3 10 30 100) and
-# SEEDS_DIR (a linear-seeds OUT) and EXTRA_RUNS ("LABEL=RUN_DIR ...", drawn as open
+# SEEDS_DIR (a linear-seeds OUT) or SEED_SCATTER_CSV (runs_table.py CSV of seeds at DISP) and EXTRA_RUNS ("LABEL=RUN_DIR ...", drawn as open
 # symbols) for the stiffness figure; RATE_CHECK_DE (1), RATE_CHECK_SPEED (0.045 m/s) for the rate sweep; RATE_SECTOR_DE
 # and RATE_SECTOR_M1 for its sector points; SECTOR_SEEDS
 # and LINEAR_SEEDS (seed:ins_seed pairs), LIQUID_SAMPLE (0.01724 = 0.01 / 0.58, the deck's phi_est), SECTOR_JOBS, SECTOR_C and SECTOR_POST_OPTS (more pipeline options,
@@ -285,7 +285,9 @@ if r.get("De_c"): print("--de-c=%g" % r["De_c"])' "$OUT/paper.json" "$OUT/refere
 # in OUT/seeds_at_DISP), other runs as open symbols from EXTRA_RUNS ("LABEL=RUN_DIR ...").
 run_stiffness_table() {  # disp run_dir...
   local disp="$1" scatter=() extra=() spec s v; shift
-  if [ -n "${SEEDS_DIR:-}" ]; then
+  if [ -n "${SEED_SCATTER_CSV:-}" ]; then
+    scatter=(--seed-scatter "$SEED_SCATTER_CSV")
+  elif [ -n "${SEEDS_DIR:-}" ]; then
     local views=()
     for s in "$SEEDS_DIR"/seed*/; do
       s="${s%/}"; [ -f "$s/run.json" ] || continue
