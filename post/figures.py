@@ -49,6 +49,16 @@ from postutil import (HelpFormatter, PostError, add_progress_options, parse_rang
                       rows_of_window, run_main, select_window, write_csv)
 
 
+def labelled_table(spec, option, form, columns):
+    """A LABEL=CSV option value: (label, path, table with the required columns)."""
+    if "=" not in spec:
+        raise PostError("%s %r: expected %s" % (option, spec, form))
+    label, path = spec.split("=", 1)
+    t = read_csv(path)
+    require_columns(t, columns, path)
+    return label, path, t
+
+
 def _pyplot():
     import matplotlib
     matplotlib.use("Agg")
@@ -246,11 +256,7 @@ def trend(args):
     fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
     groups = {}
     for spec in args.run:
-        if "=" not in spec:
-            raise PostError("--run %r: expected LABEL=trend.csv" % spec)
-        label, path = spec.split("=", 1)
-        t = read_csv(path)
-        require_columns(t, ["shear", "liquid_ratio", "bridge_ratio"], path)
+        label, path, t = labelled_table(spec, "--run", "LABEL=trend.csv", ["shear", "liquid_ratio", "bridge_ratio"])
         groups.setdefault(label, []).append((path, t))
     table = {}
     for k, (label, runs) in enumerate(groups.items()):
@@ -593,11 +599,7 @@ def stiffness(args):
         raise PostError("%s: no fit of C_liquid or C_qb (runs_table.py --extrapolate-rigid --fit-json)" % args.fit)
     extras = []
     for spec in args.extra:
-        if "=" not in spec:
-            raise PostError("--extra %r: expected LABEL=CSV" % spec)
-        label, path = spec.split("=", 1)
-        t = read_csv(path)
-        require_columns(t, ["p_over_e", "C_liquid", "C_qb"], path)
+        label, _, t = labelled_table(spec, "--extra", "LABEL=CSV", ["p_over_e", "C_liquid", "C_qb"])
         extras.append((label, t))
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
