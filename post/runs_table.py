@@ -191,10 +191,7 @@ def rigid_extrapolation(rows, sigmas=None):
 
 def group_key(summary, key):
     """The value of run.json's `key` for this run (None without --by or run.json)."""
-    if not key:
-        return None
-    rs = summary.get("run_settings")
-    return json.load(open(rs)).get(key) if rs and os.path.exists(rs) else None
+    return run_setting(summary, key) if key else None
 
 
 BAND_COLUMNS = (("centre_mm", "band centre at the surface [mm]"), ("width_mm", "band width W at the surface [mm]"),
