@@ -13,9 +13,8 @@ alone, then the rest of the interval in N - 1 windows of equal count; tables onl
 RUN/post_intervals/<from>_<to>) and prints C of both definitions, the relative residuals
 and the depletion at the interval's end, with the range of C over which the residual stays
 within --tolerance (5 %) of its minimum (how well the interval determines C); --csv
-writes the table. Options after ``--`` go
-to the pipeline (e.g. the linear cell's --z-range-mm 0:19 --bin-height-mm 2 --solver
-build/liquid-continuum). The shear is in the run's unit (run.json: m or turns).
+writes the table. Options after ``--`` go to the pipeline (e.g. the linear cell's
+--z-range-mm 0:19 --bin-height-mm 2 --solver build/liquid-continuum). The shear is in the run's unit (run.json: m or turns).
 
 Example: c_intervals.py out/seed1 --every 2 -- --z-range-mm 0:19 --bin-height-mm 2
 """
@@ -116,6 +115,10 @@ def main(argv=None):
                    help="C range printed: where the relative residual is within this fraction of its minimum")
     p.add_argument("--csv", help="also write the table as CSV")
     args = p.parse_args(argv)
+    if args.windows_per_interval < 2:
+        raise PostError("--windows-per-interval must be at least 2 (the start and one window)")
+    if args.tolerance < 0:
+        raise PostError("--tolerance must not be negative")
     rs = read_run_settings(args.run_dir)
     for key in ("first_shear_step", "shear_per_step"):
         if rs.get(key) is None:

@@ -94,3 +94,9 @@ def test_cost_range_interpolates_the_residual_in_log_c(tmp_path):
     write_csv(str(p), {"C_mm2": c, "relative_rms_residual": np.where(c < 0.1, 0.5, 0.5 + 0.5 * u * u)})
     assert c_intervals.cost_range(str(p), 0.05)[0] == pytest.approx(1e-3)
     assert c_intervals.cost_range(None, 0.05) == (None, None)
+
+
+def test_bad_interval_options_are_refused(tmp_path):
+    for opts, word in ((["--windows-per-interval", "1"], "at least 2"), (["--tolerance", "-0.1"], "negative")):
+        p = run_script("c_intervals.py", str(tmp_path), "--every", "1", *opts)
+        assert p.returncode != 0 and word in p.stderr, p.stderr
