@@ -32,14 +32,14 @@ import bin_liquid
 import dumpio
 import pipeline
 from postutil import HelpFormatter, PostError, read_csv, run_main, write_csv
-from runinfo import read_run_settings
+from runinfo import find_dumps, read_run_settings
 
 QUANTITIES = (("bridge_liquid_content", "C_liquid", "res_liquid"), ("bridge_volume_mean", "C_qb", "res_qb"))
 
 
 def dump_steps(run_dir, settings):
     """The run's snapshot steps on its dump grid (as the pipeline takes them)."""
-    atoms = pipeline._find_dumps(run_dir, None, "atoms", settings.get("atoms_dump"))
+    atoms = find_dumps(run_dir, None, "atoms", settings.get("atoms_dump"))
     if atoms is None:
         raise PostError("%s: no atoms*.dump[.gz]" % run_dir)
     steps = dumpio.list_timesteps(atoms)

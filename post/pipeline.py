@@ -44,7 +44,7 @@ import dumpio
 import shear_band
 from postutil import (HelpFormatter, PostError, add_progress_options, progress_iter, read_csv, rows_of_window,
                       run_main, write_csv)
-from runinfo import find_liquid_source, liquid_conservation, read_run_settings, timestep_from_log
+from runinfo import find_dumps, find_liquid_source, liquid_conservation, read_run_settings, timestep_from_log
 
 #: bins.csv columns the continuum equation can be fitted to (see --fit-quantity).
 FIT_QUANTITIES = ("bridge_liquid_content", "bridge_volume_mean", "liquid_content")
@@ -98,19 +98,6 @@ def initial_snapshot_windows(steps, n):
     if len(rest) < n - 1:
         raise PostError("%d snapshot(s) cannot make %d windows" % (len(steps), n))
     return ",".join("%d:%d" % w for w in [(steps[0], steps[0])] + rest)
-
-
-def _find_dumps(run_dir, explicit, stem, settings_name=None):
-    if explicit:
-        return explicit
-    if settings_name:
-        p = os.path.join(run_dir, settings_name)
-        if glob.glob(p):
-            return [p]
-    for pattern in ("%s*.dump" % stem, "%s*.dump.gz" % stem, "%s*.gz" % stem):
-        if glob.glob(os.path.join(run_dir, pattern)):
-            return [os.path.join(run_dir, pattern)]
-    return None
 
 
 def _find_log(run_dir, explicit, settings_name=None):
@@ -301,8 +288,8 @@ def run_pipeline(args):
     rs = st.rs
     out = args.out or os.path.join(run_dir, "post")
     os.makedirs(out, exist_ok=True)
-    atoms = _find_dumps(run_dir, args.atoms, "atoms", rs.get("atoms_dump"))
-    bridges = _find_dumps(run_dir, args.bridges, "bridges", rs.get("bridges_dump"))
+    atoms = find_dumps(run_dir, args.atoms, "atoms", rs.get("atoms_dump"))
+    bridges = find_dumps(run_dir, args.bridges, "bridges", rs.get("bridges_dump"))
     if atoms is None:
         raise PostError("%s: no atoms*.dump[.gz] (give --atoms)" % run_dir)
     if bridges is None:

@@ -19,6 +19,7 @@ The vector of the fix: [1] total liquid, [2] bridge liquid, [3] film liquid,
 total since the start), [8] suction pressure (M1) (doc/fix_liquid_bridge.md).
 """
 
+import glob
 import json
 import math
 import os
@@ -199,6 +200,21 @@ def liquid_series(path, fix_id=None):
 #: Where a run folder keeps the fix's bookkeeping, newest form first: the fix's
 #: ``file`` (the decks: liquid.txt), the ``fix print`` liquid.log of older decks.
 LIQUID_FILE_NAMES = ("liquid.txt", "liquid.log")
+
+
+def find_dumps(run_dir, explicit, stem, settings_name=None):
+    """The dump pattern(s) of a run folder: EXPLICIT if given, else run.json's name
+    (SETTINGS_NAME) if it matches, else STEM*.dump, STEM*.dump.gz, STEM*.gz; None if none."""
+    if explicit:
+        return explicit
+    if settings_name:
+        p = os.path.join(run_dir, settings_name)
+        if glob.glob(p):
+            return [p]
+    for pattern in ("%s*.dump" % stem, "%s*.dump.gz" % stem, "%s*.gz" % stem):
+        if glob.glob(os.path.join(run_dir, pattern)):
+            return [os.path.join(run_dir, pattern)]
+    return None
 
 
 def find_liquid_source(run_dir, settings=None):
