@@ -293,6 +293,43 @@ def trend(args):
     return table
 
 
+# ----------------------------------------------------- depletion trend ---
+
+def depletion_trend(args):
+    """Band depletion against shear (the pipeline's depletion.csv), per run: the simulated windows
+    (points, bars over each window's shear), the continuum at the C fitted to Q_b at the same
+    windows (line), run on at the last window's rate (dashed) and its steady state (dotted)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
+    for k, spec in enumerate(args.run):
+        label, path, t = labelled_table(spec, "--run", "LABEL=depletion.csv",
+                                        ["window", "shear_from", "shear_to", "simulation", "continuum"])
+        color = "C%d" % k
+        w = t["window"]
+        win, held, steady = w >= 0, w == -1, w == -2
+        mid = 0.5 * (t["shear_from"] + t["shear_to"])
+        half = 0.5 * (t["shear_to"] - t["shear_from"])
+        ax.errorbar(mid[win], 100 * t["simulation"][win], xerr=half[win], fmt="o", color=color, ms=5,
+                    capsize=2, label="%s: simulation" % label)
+        ax.plot(mid[win], 100 * t["continuum"][win], "-", color=color, lw=1.4,
+                label="%s: continuum, C fitted to Q_b" % label if k == 0 else None)
+        if held.any():
+            last = np.flatnonzero(win)[-1]
+            ax.plot(np.r_[mid[last], mid[held]], 100 * np.r_[t["continuum"][last], t["continuum"][held]], "--",
+                    color=color, lw=1.2, label="continuum run on at the last window's rate" if k == 0 else None)
+        if steady.any() and np.isfinite(t["continuum"][steady][0]):
+            ax.axhline(100 * t["continuum"][steady][0], color=color, ls=":", lw=1.0,
+                       label="its steady state (|$\\dot\\gamma$| Q uniform)" if k == 0 else None)
+    ax.set_xlim(left=0.0)
+    ax.set_ylim(bottom=min(0.0, ax.get_ylim()[0]), top=100.0)
+    ax.set_xlabel(args.shear_label)
+    ax.set_ylabel("depletion 1 - Q$_b$(centre) / Q$_b$(edges)  [%]")
+    ax.set_title(args.title or "band depletion: simulation and continuum", fontsize=9)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.savefig(args.out, dpi=args.dpi)
+    plt.close(fig)
+
+
 # ----------------------------------------------------------- rate ---
 
 #: deborah.py table's kinds: film-flow runs, M2 with mu = 0, M1.
@@ -692,8 +729,9 @@ def build_parser():
         description="Figures of the paper's kind (PNG), drawn from the tables of the pipeline: fig3 "
                     "(circular cell, liquid content vs distance from the outer wall, M2 vs M1), fig4 "
                     "(linear cell, Q_b vs x at several z, simulation vs continuum), fig2b (slice with "
-                    "the bridge network), trend, cost, c-of-z, rate (depletion vs De), stiffness (C vs P/E).")
-    sub = p.add_subparsers(dest="figure", required=True, metavar="{fig3,fig4,fig2b,trend,cost,c-of-z,rate,stiffness,c-intervals}")
+                    "the bridge network), trend, cost, c-of-z, rate (depletion vs De), stiffness (C vs P/E), "
+                    "c-intervals, depletion (vs shear, with the continuum).")
+    sub = p.add_subparsers(dest="figure", required=True, metavar="{fig3,fig4,fig2b,trend,cost,c-of-z,rate,stiffness,c-intervals,depletion}")
 
     f3 = sub.add_parser("fig3", formatter_class=fmt,
                         help="liquid content vs distance from the outer wall (circular)")
@@ -783,6 +821,12 @@ def build_parser():
     fs.add_argument("--paper-c-mm2", type=float, default=0.0675, help="mark this C [mm^2]")
     fs.add_argument("--title", help="figure title")
 
+    fd = sub.add_parser("depletion", formatter_class=fmt,
+                        help="band depletion vs shear, simulation and continuum (depletion.csv)")
+    fd.add_argument("--run", action="append", required=True, metavar="LABEL=CSV",
+                    help="a run's depletion.csv (pipeline), repeatable")
+    fd.add_argument("--shear-label", default="shear [m]", help="x-axis label")
+    fd.add_argument("--title", help="figure title")
     fi = sub.add_parser("c-intervals", formatter_class=fmt, help="C over successive intervals of the shear")
     fi.add_argument("--csv", nargs="+", required=True, help="c_intervals.py CSV of each run")
     fi.add_argument("--shear-unit", default="m", help="unit of the shear axis")
@@ -790,7 +834,7 @@ def build_parser():
     fi.add_argument("--title", help="figure title")
     fi.add_argument("--table-out", help="also write the drawn means and sds as CSV")
 
-    for sp_ in (f3, f4, f2, ft, fc, fz, fr, fs, fi):
+    for sp_ in (f3, f4, f2, ft, fc, fz, fr, fs, fi, fd):
         sp_.add_argument("--out", required=True, help="output PNG")
         sp_.add_argument("--dpi", type=int, default=150, help="resolution of the PNG")
     return p
@@ -817,6 +861,8 @@ def run(argv=None):
         stiffness(args)
     elif args.figure == "c-intervals":
         c_intervals_figure(args)
+    elif args.figure == "depletion":
+        depletion_trend(args)
     else:
         fig2b(args)
     return args

@@ -86,6 +86,81 @@ def depletion(rows, zs, fits, geometry, z_min, edge_factor=2.0, column="bridge_v
     return 1.0 - float(np.mean([r for _, r in per_z])), per_z
 
 
+# ------------------------------------------------- depletion by window ---
+
+HELD_RATE_FACTORS = (2.0, 4.0)  # continuum runs on, held at the last window's rate, to these x its time
+
+
+def depletion_by_window(table, solution, zs, fits, geometry, z_min, edge_factor, column="bridge_volume_mean"):
+    """The depletion of every window as simulated (TABLE's COLUMN) and as the continuum predicts it
+    (SOLUTION: the solver's CSV of the fit to COLUMN, q_end per target window), both measured with
+    the last window's band (ZS, FITS). The initial window is the continuum's initial state: both are
+    the simulation's there. Returns a list of (window, simulation, continuum)."""
+    rows = []
+    for k in sorted(set(int(w) for w in table["window"])):
+        sim, _ = depletion(rows_of_window(table, k), zs, fits, geometry, z_min, edge_factor, column)
+        pred = rows_of_window(solution, k)
+        if len(pred["window"]):
+            a = "x" if geometry == "linear" else "r"
+            pred, _ = depletion({a: pred[a], "z": pred["z"], column: pred["q_end"]}, zs, fits, geometry,
+                                z_min, edge_factor, column)
+        else:
+            pred = sim
+        rows.append((k, sim, pred))
+    return rows
+
+
+def steady_state_depletion(solution, zs, fits, geometry, z_min, edge_factor, column="bridge_volume_mean"):
+    """Where the equation goes at a fixed rate: |gamma_dot| Q uniform (doc/physics.md, "The continuum
+    equation"), so Q ~ 1/|gamma_dot| over the cells with a rate; SOLUTION's rate column."""
+    a = "x" if geometry == "linear" else "r"
+    rate = np.asarray(solution["rate"], float)
+    q = np.where(rate > 0, 1.0 / np.where(rate > 0, rate, 1.0), np.nan)
+    return depletion({a: solution[a], "z": solution["z"], column: q}, zs, fits, geometry, z_min, edge_factor,
+                     column)[0]
+
+
+def depletion_trend(args, st, solver, bins_csv, dt, table, rep, zs, fits, windows, out):
+    """Depletion against shear, simulated and predicted by the fit to Q_b (REP), and the continuum run
+    on at the last window's rate (HELD_RATE_FACTORS x the fitted time) and to its steady state.
+    Writes depletion.csv; returns its rows as a dict of lists."""
+    q = "bridge_volume_mean"
+    z_min, ef = args.depletion_z_min_mm * 1e-3, args.edge_factor
+    sol = read_csv(rep["output"])
+    d = {"window": [], "shear_from": [], "shear_to": [], "simulation": [], "continuum": []}
+
+    def add(window, lo, hi, sim, pred):
+        for key, v in zip(d, (window, lo, hi, sim, pred)):
+            d[key].append(v)
+    shear = {int(w["index"]): w.get("shear", [math.nan, math.nan]) for w in windows}
+    for k, sim, pred in depletion_by_window(table, sol, zs, fits, st.geometry, z_min, ef, q):
+        lo, hi = shear[k]
+        add(k, lo, hi, sim, pred)
+    last = int(max(table["window"]))
+    # the shear of a solve's end: its time from the initial window's mean step
+    shear0 = 0.5 * sum(shear[int(min(table["window"]))])
+    per_time = st.shear_per_step / dt if st.shear_per_step else None
+    held = None
+    for f in HELD_RATE_FACTORS:
+        stem = os.path.join(out, "_held")
+        continuum.run_solver(solver, [
+            "--input", bins_csv, "--q-column", q, "--duration", repr(f * rep["duration"]),
+            "--rate-window", str(last), "--target-window", str(last), "--z-min-mm", args.z_min_mm,
+            "--steps", args.steps, "--rest-snapshot", "yes" if args.rest_snapshot else "no",
+            "--C-mm2", repr(rep["C_mm2"]), "--output", stem + ".csv"] + (
+            ["--z-max-mm", args.z_max_mm] if args.z_max_mm is not None else []), stem + ".json")
+        held = read_csv(stem + ".csv")
+        a = "x" if st.geometry == "linear" else "r"
+        pred, _ = depletion({a: held[a], "z": held["z"], q: held["q_end"]}, zs, fits, st.geometry, z_min, ef, q)
+        s_end = shear0 + f * rep["duration"] * per_time if per_time else math.nan
+        add(-1, s_end, s_end, math.nan, pred)
+    add(-2, math.nan, math.nan, math.nan, steady_state_depletion(held, zs, fits, st.geometry, z_min, ef, q))
+    for f in (stem + ".csv", stem + ".json"):
+        os.remove(f)
+    write_csv(os.path.join(out, "depletion.csv"), {k: np.array(v, float) for k, v in d.items()})
+    return d
+
+
 # ------------------------------------------------------------- settings ---
 
 def initial_snapshot_windows(steps, n):
@@ -415,6 +490,11 @@ def run_pipeline(args):
             fits_[q] = fit_quantity(args, solver, bins_csv, dt, q, out)
         rep = fits_[args.fit_quantity]
         summary["continuum"] = rep
+        # 4a. depletion against shear: simulated, predicted at the C fitted to Q_b, and run on
+        dtab = depletion_trend(args, st, solver, bins_csv, dt, table, fits_["bridge_volume_mean"], zs, fits,
+                               summary["windows"], out)
+        summary["depletion_by_window"] = dtab
+        summary["outputs"]["depletion"] = os.path.join(out, "depletion.csv")
         summary["continuum_by_quantity"] = {q: {k: r.get(k) for k in (
             "C_mm2", "rms_residual", "relative_rms_residual", "residual_over_no_transport",
             "fit_at_range_edge", "profile", "output")} for q, r in fits_.items()}
@@ -541,6 +621,12 @@ def draw_figures(args, st, s, out, bins_csv, atoms, bridges):
                  "--shear-label", "shear [%s]" % st.shear_unit if st.shear_per_step else "timesteps",
                  "--out", os.path.join(out, "trend.png")])
     s["outputs"]["trend_png"] = os.path.join(out, "trend.png")
+    if s["outputs"].get("depletion"):
+        figures.run(["depletion", "--run", "%s=%s" % (st.label, s["outputs"]["depletion"]),
+                     "--shear-label", "shear [%s]" % st.shear_unit if st.shear_per_step else "timesteps",
+                     "--title", "%s: band depletion, simulation and continuum" % st.label,
+                     "--out", os.path.join(out, "depletion.png")])
+        s["outputs"]["depletion_png"] = os.path.join(out, "depletion.png")
     fb = ["fig2b", "--geometry", st.geometry, "--bridges"] + list(bridges) + ["--atoms"] + list(atoms) + \
         ["--slit-mm", "%g" % (st.slit * 1e3), "--label", "%s, last snapshot of %s" % (st.label, when),
          "--out", os.path.join(out, "fig2b.png")]
@@ -548,6 +634,10 @@ def draw_figures(args, st, s, out, bins_csv, atoms, bridges):
         fb += ["--bridge-columns", args.bridge_columns]
     figures.run(fb)
     s["outputs"]["fig2b"] = os.path.join(out, "fig2b.png")
+
+
+def _percent(v):
+    return "%.1f" % (100 * v) if np.isfinite(v) else "nan"
 
 
 def format_summary(s):
@@ -587,6 +677,16 @@ def format_summary(s):
                      % (c["active_cells"], c["dropped_cells"], c["cells_in_range"], c["dropped_rows"],
                         s.get("fit_z_min_mm", float("nan")), len(c.get("per_window", [])),
                         "fitted erf band" if s.get("rate_from") == "erf" else "binned velocity"))
+    dw = s.get("depletion_by_window")
+    if dw:
+        win = [k for k, w in enumerate(dw["window"]) if w >= 0]
+        held = [k for k, w in enumerate(dw["window"]) if w == -1]
+        steady = [dw["continuum"][k] for k, w in enumerate(dw["window"]) if w == -2]
+        lines.append("depletion by window [%%] (Q_b): simulation %s; continuum at the C fitted to Q_b %s"
+                     % ("/".join(_percent(dw["simulation"][k]) for k in win), "/".join(_percent(dw["continuum"][k]) for k in win)))
+        lines.append("continuum run on at the last window's rate: %s; its steady state (|gamma_dot| Q uniform) %s %%"
+                     % (", ".join("%s %% at %.3g %s" % (_percent(dw["continuum"][k]), dw["shear_to"][k], s.get("shear_unit", ""))
+                                  for k in held), _percent(steady[0]) if steady else "nan"))
     cc = s.get("continuum_compare")
     if c and cc and cc.get("rms_residual") is not None and c.get("rms_residual"):
         lines.append("continuum at C = %g mm^2: rms residual %.3g of the no-transport residual (%.2f x the "

@@ -235,3 +235,22 @@ def test_trend_groups_runs_of_one_label(tmp_path):
     write_csv(other, {"shear": sh * 2, "liquid_ratio": np.ones(3), "bridge_ratio": np.ones(3)})
     p = run_script("figures.py", "trend", "--run", "sector=" + paths[0], "--run", "sector=" + other, "--out", out)
     assert p.returncode != 0 and "other snapshots" in p.stderr
+
+
+def test_depletion_figure_draws_runs_and_refuses_a_table_without_its_columns(tmp_path):
+    """figures.py depletion: windows, the run-on rows (window -1) and the steady state (-2) of
+    each run's depletion.csv; a CSV without the continuum column is refused by name."""
+    rows = {"window": np.array([0, 1, 2, -1, -1, -2], float),
+            "shear_from": np.array([0, 0.1, 1.1, 4, 8, np.nan]), "shear_to": np.array([0, 1, 2, 4, 8, np.nan]),
+            "simulation": np.array([0, 0.2, 0.3, np.nan, np.nan, np.nan]),
+            "continuum": np.array([0, 0.15, 0.35, 0.6, 0.8, 0.97])}
+    for k in (1, 2):
+        write_csv(str(tmp_path / ("d%d.csv" % k)), rows)
+    p = run_script("figures.py", "depletion", "--run", "seed 1=%s" % (tmp_path / "d1.csv"),
+                   "--run", "seed 2=%s" % (tmp_path / "d2.csv"), "--out", tmp_path / "d.png")
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "d.png").stat().st_size > 10000
+    del rows["continuum"]
+    write_csv(str(tmp_path / "bad.csv"), rows)
+    p = run_script("figures.py", "depletion", "--run", "x=%s" % (tmp_path / "bad.csv"), "--out", tmp_path / "b.png")
+    assert p.returncode != 0 and "continuum" in p.stderr, p.stderr

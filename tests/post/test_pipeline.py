@@ -56,6 +56,21 @@ def test_linear_pipeline_end_to_end(tmp_path, linear_run, solver_binary):
     assert s["continuum"]["target_cells"] == 4 * 20 * 7
     cmp_ = s["continuum_compare"]
     assert cmp_["residual_over_no_transport"] < 0.5
+    # depletion by window: made with one C, the continuum at the fitted C follows the simulation;
+    # run on at the last rate it depletes further, towards its steady state
+    dep = read_csv(out / "depletion.csv")
+    win = dep["window"] >= 0
+    assert list(dep["window"][win]) == [0, 1, 2, 3, 4]
+    assert dep["continuum"][0] == dep["simulation"][0]
+    assert np.max(np.abs(dep["continuum"][win] - dep["simulation"][win])) < 0.03
+    assert dep["simulation"][4] > 0.3
+    held = dep["continuum"][dep["window"] == -1]
+    steady = dep["continuum"][dep["window"] == -2][0]
+    assert dep["simulation"][4] < held[0] < held[1] < steady < 1.0
+    last_mid = 0.5 * (dep["shear_from"][4] + dep["shear_to"][4])  # the fit's time, from the snapshot at rest
+    assert dep["shear_to"][dep["window"] == -1] == pytest.approx([2 * last_mid, 4 * last_mid], rel=1e-6)
+    assert (out / "depletion.png").stat().st_size > 100
+    assert "depletion by window" in p.stdout and "steady state" in p.stdout
 
 
 def _c_of(run, out, solver, *opts):
@@ -363,6 +378,33 @@ def test_depletion_definition():
     assert len(per_z) == 1 and per_z[0][0] == 0.006
     expected = 1 - (1 - d) / (1 - d * math.exp(-4))
     assert value == pytest.approx(expected, rel=1e-4)
+
+
+def test_depletion_by_window_and_the_equations_steady_state():
+    """Each window's depletion from the table (simulation) and from the solver's q_end (continuum);
+    the initial window is the continuum's start, so both are the table's. The steady state of a
+    Gaussian rate g: Q ~ 1/g, so Q(xc) / Q(xc +- 2W) = g(xc +- 2W) / g(xc) = exp(-2) for
+    g ~ exp(-(x - xc)^2 / (2 W^2))."""
+    x = np.linspace(0, 0.05, 401)
+    xc, w, z = 0.026, 0.004, 0.006
+    fits = [shear_band.BandFit(a_c=xc, width=w, ok=True)]
+
+    def profile(d):
+        return 1 - d * np.exp(-((x - xc) / w) ** 2)
+    n = len(x)
+    table = {"window": np.repeat([0, 1, 2], n), "x": np.tile(x, 3), "z": np.full(3 * n, z),
+             "bridge_volume_mean": np.concatenate([profile(0.0), profile(0.2), profile(0.4)])}
+    solution = {"window": np.repeat([1, 2], n), "x": np.tile(x, 2), "z": np.full(2 * n, z),
+                "q_end": np.concatenate([profile(0.1), profile(0.5)]),
+                "rate": np.tile(np.exp(-0.5 * ((x - xc) / w) ** 2), 2)}
+    rows = pipeline.depletion_by_window(table, solution, [z], fits, "linear", 0.0, 2.0)
+    expect = [1 - (1 - d) / (1 - d * math.exp(-4)) for d in (0.0, 0.2, 0.4, 0.1, 0.5)]
+    assert [r[0] for r in rows] == [0, 1, 2]
+    assert rows[0][1] == pytest.approx(0.0, abs=1e-12) and rows[0][2] == rows[0][1]
+    assert rows[1][1] == pytest.approx(expect[1], rel=1e-4) and rows[2][1] == pytest.approx(expect[2], rel=1e-4)
+    assert rows[1][2] == pytest.approx(expect[3], rel=1e-4) and rows[2][2] == pytest.approx(expect[4], rel=1e-4)
+    steady = pipeline.steady_state_depletion(solution, [z], fits, "linear", 0.0, 2.0)
+    assert steady == pytest.approx(1 - math.exp(-2), rel=1e-3)
 
 
 def test_pipeline_errors(tmp_path, solver_binary):
