@@ -312,7 +312,7 @@ def depletion_trend(args):
         ax.errorbar(mid[win], 100 * t["simulation"][win], xerr=half[win], fmt="o", color=color, ms=5,
                     capsize=2, label="%s: simulation" % label)
         ax.plot(mid[win], 100 * t["continuum"][win], "-", color=color, lw=1.4,
-                label="%s: continuum, C fitted to Q_b" % label if k == 0 else None)
+                label="continuum, C fitted to Q_b" if k == 0 else None)
         if held.any():
             last = np.flatnonzero(win)[-1]
             ax.plot(np.r_[mid[last], mid[held]], 100 * np.r_[t["continuum"][last], t["continuum"][held]], "--",
