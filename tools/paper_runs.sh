@@ -35,7 +35,9 @@
 #                                             packing, bridge network, band), M1, film-flow runs at
 #                                             De = $RATE_DE (mu and dt_frac from post/deborah.py mu on the
 #                                             reference), one at half the wall speed at De = $RATE_CHECK_DE;
-#                                             all from the reference's packing; then rate.csv, rate.png
+#                                             all from the reference's packing; then rate.csv, rate.png;
+#                                             RATE_REF=DIR takes a finished run of the reference
+#                                             (e.g. stiffness' E3e6 at the same DISP) instead of running it
 #   tools/paper_runs.sh sector OUT [TURNS]    the paper's sector (issue 11, doc/fix_wedge_periodic.md):
 #                                             M2 for each seed pair of $SECTOR_SEEDS (3) and M1 (the
 #                                             first pair), TURNS (8) turns at the fast setting
@@ -74,6 +76,7 @@ set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
 usage() { sed -n '2,/^set -e/{/^#/p}' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+die() { echo "tools/paper_runs.sh: ERROR: $*" >&2; exit 2; }
 [ $# -ge 2 ] || usage
 WHAT="$1"; OUT="$2"
 mkdir -p "$OUT"
@@ -238,8 +241,30 @@ print("--r-inner-mm %g --r-slit-mm %g --r-outer-mm %g" % (r["r_inner"] * 1e3, r[
 # that the runs differ in the liquid's transport only. De is planned on the reference's
 # bridge network and band; the mu of each De and the dt_frac the fix's film-flow
 # stability check needs come from post/deborah.py mu.
+check_rate_ref() {  # src disp: RATE_REF must be a finished M2 run with mu = 0 at the fast setting
+  local src="$1" disp="$2" py
+  [ -f "$src/split_bottom_linear.restart" ] && [ -f "$src/packed.restart" ] ||
+    die "RATE_REF=$src: not a finished linear run (no split_bottom_linear.restart or packed.restart)"
+  py="$(find_system_python)"
+  "$py" - "$src/run.json" "$disp" <<'PYEOF' || die "RATE_REF=$src is not the rate sweep's reference"
+import json, sys
+try:
+    r = json.load(open(sys.argv[1]))
+except (OSError, ValueError) as e:
+    sys.exit("%s: %s" % (sys.argv[1], e))
+want = {"model": "migration", "mu": 0, "disp": float(sys.argv[2]), "pressure": 900, "speed": 0.09}
+bad = ["%s = %s (needs %s)" % (k, r.get(k), v) for k, v in want.items() if r.get(k) != v]
+if bad:
+    sys.exit("run.json: " + "; ".join(bad))
+PYEOF
+}
+
 run_rate() {  # disp
   local disp="$1" ref="$OUT/m2_mu0" dirs=() de mu frac d
+  if [ -n "${RATE_REF:-}" ] && [ ! -e "$ref" ]; then
+    log "reference: a copy of $RATE_REF (M2, mu = 0, $disp m at the fast setting)"
+    cp -r "$RATE_REF" "$ref"; rm -rf "$ref/post" "$ref.screen"
+  fi
   mkdir -p "$ref" "$OUT/m1"
   run_linear "$ref" "$disp"
   post_linear_dir "$ref"
@@ -402,6 +427,8 @@ print(" ".join(out))' "$ref/run.json"))
   "$PY" "$REPO_ROOT/post/figures.py" rate --table "$OUT/rate.csv" --out "$OUT/rate.png" --csv "$OUT/rate_drawn.csv"
 }
 
+# checks of the input that need no build, before it
+if [ "$WHAT" = rate ] && [ -n "${RATE_REF:-}" ]; then check_rate_ref "$RATE_REF" "${3:-2}"; fi
 case "$WHAT" in
   linear|linear-seeds|stiffness|settings|circular|rate|sector|rate-sector) prepare_build ;;
   post-linear|post-circular|post-sector) ;;
