@@ -99,25 +99,25 @@ def depletion_by_window(table, solution, zs, fits, geometry, z_min, edge_factor,
     rows = []
     for k in sorted(set(int(w) for w in table["window"])):
         sim, _ = depletion(rows_of_window(table, k), zs, fits, geometry, z_min, edge_factor, column)
-        pred = rows_of_window(solution, k)
-        if len(pred["window"]):
-            a = "x" if geometry == "linear" else "r"
-            pred, _ = depletion({a: pred[a], "z": pred["z"], column: pred["q_end"]}, zs, fits, geometry,
-                                z_min, edge_factor, column)
-        else:
-            pred = sim
+        sol = rows_of_window(solution, k)
+        pred = _solution_depletion(sol, zs, fits, geometry, z_min, edge_factor, column) if len(sol["window"]) else sim
         rows.append((k, sim, pred))
     return rows
+
+
+def _solution_depletion(sol, zs, fits, geometry, z_min, edge_factor, column, values=None):
+    """depletion() of a solver CSV's q_end (or of VALUES on its cells)."""
+    a = "x" if geometry == "linear" else "r"
+    q = sol["q_end"] if values is None else values
+    return depletion({a: sol[a], "z": sol["z"], column: q}, zs, fits, geometry, z_min, edge_factor, column)[0]
 
 
 def steady_state_depletion(solution, zs, fits, geometry, z_min, edge_factor, column="bridge_volume_mean"):
     """Where the equation goes at a fixed rate: |gamma_dot| Q uniform (doc/physics.md, "The continuum
     equation"), so Q ~ 1/|gamma_dot| over the cells with a rate; SOLUTION's rate column."""
-    a = "x" if geometry == "linear" else "r"
     rate = np.asarray(solution["rate"], float)
     q = np.where(rate > 0, 1.0 / np.where(rate > 0, rate, 1.0), np.nan)
-    return depletion({a: solution[a], "z": solution["z"], column: q}, zs, fits, geometry, z_min, edge_factor,
-                     column)[0]
+    return _solution_depletion(solution, zs, fits, geometry, z_min, edge_factor, column, values=q)
 
 
 def depletion_trend(args, st, solver, bins_csv, dt, table, rep, zs, fits, windows, out):
@@ -140,9 +140,8 @@ def depletion_trend(args, st, solver, bins_csv, dt, table, rep, zs, fits, window
     # the shear of a solve's end: its time from the initial window's mean step
     shear0 = 0.5 * sum(shear[int(min(table["window"]))])
     per_time = st.shear_per_step / dt if st.shear_per_step else None
-    held = None
+    stem, held = os.path.join(out, "_held"), None
     for f in HELD_RATE_FACTORS:
-        stem = os.path.join(out, "_held")
         continuum.run_solver(solver, [
             "--input", bins_csv, "--q-column", q, "--duration", repr(f * rep["duration"]),
             "--rate-window", str(last), "--target-window", str(last), "--z-min-mm", args.z_min_mm,
@@ -150,13 +149,11 @@ def depletion_trend(args, st, solver, bins_csv, dt, table, rep, zs, fits, window
             "--C-mm2", repr(rep["C_mm2"]), "--output", stem + ".csv"] + (
             ["--z-max-mm", args.z_max_mm] if args.z_max_mm is not None else []), stem + ".json")
         held = read_csv(stem + ".csv")
-        a = "x" if st.geometry == "linear" else "r"
-        pred, _ = depletion({a: held[a], "z": held["z"], q: held["q_end"]}, zs, fits, st.geometry, z_min, ef, q)
         s_end = shear0 + f * rep["duration"] * per_time if per_time else math.nan
-        add(-1, s_end, s_end, math.nan, pred)
+        add(-1, s_end, s_end, math.nan, _solution_depletion(held, zs, fits, st.geometry, z_min, ef, q))
     add(-2, math.nan, math.nan, math.nan, steady_state_depletion(held, zs, fits, st.geometry, z_min, ef, q))
-    for f in (stem + ".csv", stem + ".json"):
-        os.remove(f)
+    for path in (stem + ".csv", stem + ".json"):
+        os.remove(path)
     write_csv(os.path.join(out, "depletion.csv"), {k: np.array(v, float) for k, v in d.items()})
     return d
 
@@ -682,11 +679,13 @@ def format_summary(s):
         win = [k for k, w in enumerate(dw["window"]) if w >= 0]
         held = [k for k, w in enumerate(dw["window"]) if w == -1]
         steady = [dw["continuum"][k] for k, w in enumerate(dw["window"]) if w == -2]
-        lines.append("depletion by window [%%] (Q_b): simulation %s; continuum at the C fitted to Q_b %s"
-                     % ("/".join(_percent(dw["simulation"][k]) for k in win), "/".join(_percent(dw["continuum"][k]) for k in win)))
+        sim = "/".join(_percent(dw["simulation"][k]) for k in win)
+        pred = "/".join(_percent(dw["continuum"][k]) for k in win)
+        lines.append("depletion by window [%%] (Q_b): simulation %s; continuum at the C fitted to Q_b %s" % (sim, pred))
+        unit = s.get("shear_unit", "")
+        run_on = ", ".join("%s %% at %.3g %s" % (_percent(dw["continuum"][k]), dw["shear_to"][k], unit) for k in held)
         lines.append("continuum run on at the last window's rate: %s; its steady state (|gamma_dot| Q uniform) %s %%"
-                     % (", ".join("%s %% at %.3g %s" % (_percent(dw["continuum"][k]), dw["shear_to"][k], s.get("shear_unit", ""))
-                                  for k in held), _percent(steady[0]) if steady else "nan"))
+                     % (run_on, _percent(steady[0]) if steady else "nan"))
     cc = s.get("continuum_compare")
     if c and cc and cc.get("rms_residual") is not None and c.get("rms_residual"):
         lines.append("continuum at C = %g mm^2: rms residual %.3g of the no-transport residual (%.2f x the "
