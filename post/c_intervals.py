@@ -14,7 +14,8 @@ RUN/post_intervals/<from>_<to>) and prints C of both definitions, the relative r
 and the depletion at the interval's end, with the range of C over which the residual stays
 within --tolerance (5 %) of its minimum (how well the interval determines C); --csv
 writes the table. Options after ``--`` go to the pipeline (e.g. the linear cell's
---z-range-mm 0:19 --bin-height-mm 2 --solver build/liquid-continuum). The shear is in the run's unit (run.json: m or turns).
+--z-range-mm 0:19 --bin-height-mm 2 --solver build/liquid-continuum). The shear is in the
+run's unit (run.json: m or turns).
 
 Example: c_intervals.py out/seed1 --every 2 -- --z-range-mm 0:19 --bin-height-mm 2
 """

@@ -50,10 +50,11 @@ from postutil import (HelpFormatter, PostError, add_progress_options, parse_rang
 
 
 def labelled_table(spec, option, form, columns):
-    """A LABEL=CSV option value: (label, path, table with the required columns)."""
+    """A LABEL=CSV option value: (label, path, table with the required columns). The path is
+    what follows the last '=', so a label may hold one ("E = 3 MPa=run.csv")."""
     if "=" not in spec:
         raise PostError("%s %r: expected %s" % (option, spec, form))
-    label, path = spec.split("=", 1)
+    label, path = spec.rsplit("=", 1)
     t = read_csv(path)
     require_columns(t, columns, path)
     return label, path, t

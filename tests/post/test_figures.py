@@ -254,3 +254,11 @@ def test_depletion_figure_draws_runs_and_refuses_a_table_without_its_columns(tmp
     write_csv(str(tmp_path / "bad.csv"), rows)
     p = run_script("figures.py", "depletion", "--run", "x=%s" % (tmp_path / "bad.csv"), "--out", tmp_path / "b.png")
     assert p.returncode != 0 and "continuum" in p.stderr, p.stderr
+
+
+def test_labelled_table_takes_the_path_after_the_last_equals_sign(tmp_path):
+    write_csv(str(tmp_path / "t.csv"), {"shear": np.array([0.0, 1.0])})
+    label, path, t = figures.labelled_table("E = 3 MPa=%s" % (tmp_path / "t.csv"), "--run", "LABEL=CSV", ["shear"])
+    assert label == "E = 3 MPa" and path == str(tmp_path / "t.csv") and list(t["shear"]) == [0.0, 1.0]
+    with pytest.raises(figures.PostError, match="expected LABEL=CSV"):
+        figures.labelled_table("no_label.csv", "--run", "LABEL=CSV", ["shear"])
