@@ -62,6 +62,20 @@ setup_mpi_env() {
   export OMPI_MCA_hwloc_base_binding_policy="${OMPI_MCA_hwloc_base_binding_policy:-none}"
 }
 
+# mpirun that never reads the caller's standard input. Open MPI forwards its stdin
+# to rank 0, so a run started inside a `while read` loop would swallow the loop's
+# remaining lines and end the loop after its first run.
+run_mpi() { mpirun "$@" < /dev/null; }
+
+# Runs "$@" in the background once fewer than MAX jobs of this shell are running
+# (waits for one to end first); the caller waits for the rest. A job's failure is
+# the job's to report (log it); the pool goes on.
+in_pool() {  # MAX command [args...]
+  local max="$1"; shift
+  while [ "$(jobs -rp | wc -l)" -ge "$max" ]; do wait -n || true; done
+  "$@" < /dev/null &
+}
+
 configure_and_build() {
   log "configuring in $BUILD_DIR"
   cmake -S "$REPO_ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release \

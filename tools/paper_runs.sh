@@ -37,7 +37,10 @@
 #                                             reference), one at half the wall speed at De = $RATE_CHECK_DE;
 #                                             all from the reference's packing; then rate.csv, rate.png;
 #                                             RATE_REF=DIR takes a finished run of the reference
-#                                             (e.g. stiffness' E3e6 at the same DISP) instead of running it
+#                                             (e.g. stiffness' E3e6 at the same DISP) instead of running it;
+#                                             RATE_JOBS (1) runs at a time after the reference (on two
+#                                             cores RATE_JOBS=2 NP_LINEAR=1 is about 10 % faster than one
+#                                             run on two ranks)
 #   tools/paper_runs.sh sector OUT [TURNS]    the paper's sector (issue 11, doc/fix_wedge_periodic.md):
 #                                             M2 for each seed pair of $SECTOR_SEEDS (3) and M1 (the
 #                                             first pair), TURNS (8) turns at the fast setting
@@ -99,9 +102,9 @@ LINEAR_SEEDS="${LINEAR_SEEDS:-86028121:104395301 122949823:141650939 160481183:1
 # Pipeline options of the linear cell (the rest from run.json).
 LINEAR_POST=(--z-range-mm 0:19 --bin-height-mm 2 --n-windows 5)
 
-with_limit() {
-  if [ -n "${RUN_TIME_LIMIT:-}" ]; then timeout --signal=TERM "$RUN_TIME_LIMIT" "$@" || true
-  else "$@"; fi
+with_limit() {  # command [args...], never reading our stdin (common.sh run_mpi)
+  if [ -n "${RUN_TIME_LIMIT:-}" ]; then timeout --signal=TERM "$RUN_TIME_LIMIT" "$@" < /dev/null || true
+  else "$@" < /dev/null; fi
 }
 
 # Older run folders have no run.json: give the pipeline what it would find there
@@ -123,7 +126,7 @@ run_linear() {  # run_dir disp [extra -var ...]: goes on from a restart file if 
   local vars=("$@")
   if ls "$dir"/shear.restart.[12] > /dev/null 2>&1; then
     from=(-var from continue -var restart_file "$(ls -t "$dir"/shear.restart.[12] | head -1)")
-    log "$dir: continuing from ${from[3]}"
+    log "$dir: continuing from ${from[5]}"
     # (LAMMPS keeps the first -var of a name: drop the caller's start from a packing)
     vars=()
     while [ $# -gt 0 ]; do
@@ -133,7 +136,7 @@ run_linear() {  # run_dir disp [extra -var ...]: goes on from a restart file if 
   else
     log "linear cell, $disp m of shear in $dir"
   fi
-  mpirun -np "${NP_LINEAR:-2}" "$BUILD_DIR/liggghts-liquid" -in input_scripts/split_bottom_linear.in \
+  run_mpi -np "${NP_LINEAR:-2}" "$BUILD_DIR/liggghts-liquid" -in input_scripts/split_bottom_linear.in \
     -log none -var outdir "$dir" -var disp "$disp" -var python "$PY" "${LINEAR_VARS[@]}" "${vars[@]}" \
     "${from[@]}" >> "$dir.screen"
 }
@@ -167,12 +170,12 @@ run_sector() {  # run_dir model seed ins_seed turns: one rank; goes on from a re
   if [ -f "$dir/split_bottom_sector.restart" ]; then log "$dir: done already"; return 0; fi
   if ls "$dir"/shear.restart.[12] > /dev/null 2>&1; then
     from=(-var from continue -var restart_file "$(ls -t "$dir"/shear.restart.[12] | head -1)")
-    log "$dir: continuing from ${from[3]}"
+    log "$dir: continuing from ${from[5]}"
   else
     log "sector, $model, seeds $seed / $ins, $turns turns in $dir"
   fi
   mkdir -p "$dir"
-  mpirun -np 1 "$BUILD_DIR/liggghts-liquid" -in input_scripts/split_bottom_sector.in -log none \
+  run_mpi -np 1 "$BUILD_DIR/liggghts-liquid" -in input_scripts/split_bottom_sector.in -log none \
     -var outdir "$dir" -var model "$model" -var seed "$seed" -var ins_seed "$ins" -var turns "$turns" \
     -var python "$PY" "${SECTOR_VARS[@]}" "${from[@]}" >> "$dir.screen" 2>&1
 }
@@ -183,12 +186,10 @@ sector_runs() {  # turns
     k=$((k + 1)); jobs+=("$OUT/m2_s$k migration ${pair%%:*} ${pair##*:}")
   done
   pair="${SECTOR_SEEDS%% *}"; jobs+=("$OUT/m1_s1 suction ${pair%%:*} ${pair##*:}")
-  local running=0 job
+  local job
   for job in "${jobs[@]}"; do
     # shellcheck disable=SC2086
-    run_sector $job "$1" &
-    running=$((running + 1))
-    if [ "$running" -ge "${SECTOR_JOBS:-2}" ]; then wait -n || true; running=$((running - 1)); fi
+    in_pool "${SECTOR_JOBS:-2}" run_sector $job "$1"
   done
   wait
 }
@@ -259,8 +260,18 @@ if bad:
 PYEOF
 }
 
+linear_job() {  # run_dir disp [extra -var ...]: run_linear, then the pipeline; logs a failure
+  if run_linear "$@" && post_linear_dir "$1"; then return 0; fi
+  log "$1: FAILED (see $1.screen)"; return 1
+}
+
+rate_check_job() {  # the same at the check's wall speed (a pool job: LINEAR_VARS stays its own)
+  LINEAR_VARS=(-var pressure 900 -var speed "$RATE_CHECK_SPEED" -var nthermo 400 -var nrestart 40)
+  linear_job "$@"
+}
+
 run_rate() {  # disp
-  local disp="$1" ref="$OUT/m2_mu0" dirs=() de mu frac d
+  local disp="$1" ref="$OUT/m2_mu0" dirs=() de mu frac d line plan=() n="${RATE_JOBS:-1}"
   if [ -n "${RATE_REF:-}" ] && [ ! -e "$ref" ]; then
     log "reference: a copy of $RATE_REF (M2, mu = 0, $disp m at the fast setting)"
     cp -r "$RATE_REF" "$ref"; rm -rf "$ref/post" "$ref.screen"
@@ -269,27 +280,25 @@ run_rate() {  # disp
   run_linear "$ref" "$disp"
   post_linear_dir "$ref"
   local from=(-var from packing -var packing "$ref/packed.restart")
-  run_linear "$OUT/m1" "$disp" -var model suction "${from[@]}"
-  post_linear_dir "$OUT/m1"
   "$PY" "$REPO_ROOT/post/deborah.py" mu "$ref" --de "${RATE_DE// /,}" --calc "$BUILD_DIR/liquid-bridge-calc" \
     | tee "$OUT/plan.txt"
-  while read -r de mu frac; do
-    d="$OUT/de_$de"; mkdir -p "$d"
-    run_linear "$d" "$disp" "${from[@]}" -var mu "$mu" -var dt_frac "$frac"
-    post_linear_dir "$d"
-    dirs+=("$d")
-  done < <("$PY" "$REPO_ROOT/post/deborah.py" mu "$ref" --de "${RATE_DE// /,}" --plain \
-             --calc "$BUILD_DIR/liquid-bridge-calc")
+  mapfile -t plan < <("$PY" "$REPO_ROOT/post/deborah.py" mu "$ref" --de "${RATE_DE// /,}" --plain \
+                        --calc "$BUILD_DIR/liquid-bridge-calc")
   # the same De at another wall speed (mu scaled with |gamma_dot|, the reference's band width)
   read -r de mu frac < <("$PY" "$REPO_ROOT/post/deborah.py" mu "$ref" --de "$RATE_CHECK_DE" --plain \
                            --speed "$RATE_CHECK_SPEED" --calc "$BUILD_DIR/liquid-bridge-calc")
-  d="$OUT/check_de_${de}_v$RATE_CHECK_SPEED"; mkdir -p "$d"
-  local saved=("${LINEAR_VARS[@]}")
-  LINEAR_VARS=(-var pressure 900 -var speed "$RATE_CHECK_SPEED" -var nthermo 400 -var nrestart 40)
-  run_linear "$d" "$disp" "${from[@]}" -var mu "$mu" -var dt_frac "$frac"
-  LINEAR_VARS=("${saved[@]}")
-  post_linear_dir "$d"
-  dirs+=("$d")
+  local check="$OUT/check_de_${de}_v$RATE_CHECK_SPEED"; mkdir -p "$check"
+  # RATE_JOBS runs at a time, the longest first: the check (more steps per m), M1, then
+  # the film-flow runs from the smallest De (the smallest dt_frac)
+  in_pool "$n" rate_check_job "$check" "$disp" "${from[@]}" -var mu "$mu" -var dt_frac "$frac"
+  in_pool "$n" linear_job "$OUT/m1" "$disp" -var model suction "${from[@]}"
+  for line in "${plan[@]}"; do
+    read -r de mu frac <<< "$line"
+    d="$OUT/de_$de"; mkdir -p "$d"; dirs+=("$d")
+    in_pool "$n" linear_job "$d" "$disp" "${from[@]}" -var mu "$mu" -var dt_frac "$frac"
+  done
+  wait
+  dirs+=("$check")
   "$PY" "$REPO_ROOT/post/deborah.py" table "$ref" "$OUT/m1" "${dirs[@]}" --reference "$ref" \
     --csv "$OUT/rate.csv" --calc "$BUILD_DIR/liquid-bridge-calc" | tee "$OUT/rate.txt"
   "$PY" "$REPO_ROOT/post/deborah.py" de "$ref" --mu 1 --json "$OUT/reference.json" \
@@ -368,6 +377,20 @@ post_sector_dir() {  # run_dir
     | tee "$1/summary.txt"
 }
 
+rate_sector_job() {  # run_dir De mu dt_frac; ref, seed, ins, turns, ndumps, ref_vars: run_rate_sector's
+  local d="$1" de="$2" mu="$3" frac="$4" from
+  if [ -f "$d/split_bottom_sector.restart" ]; then log "$d: done already"; return 0; fi
+  from=(-var from packing -var packing "$ref/packed.restart")
+  if ls "$d"/shear.restart.[12] > /dev/null 2>&1; then
+    from=(-var from continue -var restart_file "$(ls -t "$d"/shear.restart.[12] | head -1)")
+  fi
+  log "sector, M2, De = $de (mu = $mu, dt_frac = $frac), $turns turns in $d"
+  run_mpi -np 1 "$BUILD_DIR/liggghts-liquid" -in input_scripts/split_bottom_sector.in -log none \
+    -var outdir "$d" -var model migration -var seed "$seed" -var ins_seed "$ins" -var turns "$turns" \
+    -var python "$PY" -var ndumps "$ndumps" "${ref_vars[@]}" "${SECTOR_VARS[@]}" -var mu "$mu" \
+    -var dt_frac "$frac" "${from[@]}" >> "$d.screen" 2>&1 || { log "$d: FAILED (see $d.screen)"; return 1; }
+}
+
 run_rate_sector() {  # ref turns
   local ref="$1" turns="$2" m1="${RATE_SECTOR_M1:-$(dirname "$1")/m1_s1}" dirs=() limits=() de mu frac
   local seed ins ndumps ref_vars=()
@@ -400,24 +423,9 @@ print(" ".join(out))' "$ref/run.json"))
   fi
   "$PY" "$REPO_ROOT/post/deborah.py" mu "$OUT/m2_mu0" --de "${RATE_SECTOR_DE// /,}" \
     --calc "$BUILD_DIR/liquid-bridge-calc" | tee "$OUT/plan.txt"
-  local running=0
   while read -r de mu frac; do
     d="$OUT/de_$de"; dirs+=("$d"); mkdir -p "$d"
-    (
-      if [ -f "$d/split_bottom_sector.restart" ]; then log "$d: done already"; exit 0; fi
-      from=(-var from packing -var packing "$ref/packed.restart")
-      if ls "$d"/shear.restart.[12] > /dev/null 2>&1; then
-        from=(-var from continue -var restart_file "$(ls -t "$d"/shear.restart.[12] | head -1)")
-      fi
-      log "sector, M2, De = $de (mu = $mu, dt_frac = $frac), $turns turns in $d"
-      mpirun -np 1 "$BUILD_DIR/liggghts-liquid" -in input_scripts/split_bottom_sector.in -log none \
-        -var outdir "$d" -var model migration -var seed "$seed" -var ins_seed "$ins" -var turns "$turns" \
-        -var python "$PY" -var ndumps "$ndumps" "${ref_vars[@]}" "${SECTOR_VARS[@]}" -var mu "$mu" \
-        -var dt_frac "$frac" \
-        "${from[@]}" >> "$d.screen" 2>&1
-    ) &
-    running=$((running + 1))
-    if [ "$running" -ge "${SECTOR_JOBS:-2}" ]; then wait -n || true; running=$((running - 1)); fi
+    in_pool "${SECTOR_JOBS:-2}" rate_sector_job "$d" "$de" "$mu" "$frac"
   done < <("$PY" "$REPO_ROOT/post/deborah.py" mu "$OUT/m2_mu0" --de "${RATE_SECTOR_DE// /,}" --plain \
              --calc "$BUILD_DIR/liquid-bridge-calc")
   wait
