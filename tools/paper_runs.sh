@@ -377,10 +377,10 @@ post_sector_dir() {  # run_dir
     | tee "$1/summary.txt"
 }
 
-rate_sector_job() {  # run_dir De mu dt_frac; ref, seed, ins, turns, ndumps, ref_vars: run_rate_sector's
+rate_sector_job() {  # run_dir De mu dt_frac; packed, seed, ins, turns, ndumps, ref_vars: run_rate_sector's
   local d="$1" de="$2" mu="$3" frac="$4" from
   if [ -f "$d/split_bottom_sector.restart" ]; then log "$d: done already"; return 0; fi
-  from=(-var from packing -var packing "$ref/packed.restart")
+  from=(-var from packing -var packing "$packed")
   if ls "$d"/shear.restart.[12] > /dev/null 2>&1; then
     from=(-var from continue -var restart_file "$(ls -t "$d"/shear.restart.[12] | head -1)")
   fi
@@ -409,7 +409,12 @@ keys = (("r_inner", "r_in_mm", 1e3), ("slit", "r_slit_mm", 1e3), ("r_outer", "r_
 out = ["-var scale 1", "-var force %s" % r["force"]] if "force" in r else ["-var scale 1"]
 out += ["-var %s %.17g" % (v, r[k] * f) for k, v, f in keys if k in r]
 print(" ".join(out))' "$ref/run.json"))
-  [ -f "$ref/packed.restart" ] || { log "$ref has no packed.restart"; return 1; }
+  # REF's poured packing; a folder of runs/ holds it gzipped (runs/README.md): unpacked into OUT
+  local packed="$ref/packed.restart"
+  if [ ! -f "$packed" ] && [ -f "$packed.gz" ]; then
+    packed="$OUT/ref_packed.restart"; gunzip -c "$ref/packed.restart.gz" > "$packed"
+  fi
+  [ -f "$packed" ] || { log "$ref has no packed.restart"; return 1; }
   # the same snapshot spacing as the sector runs (ndumps 16 over 8 turns: every 0.5 turns;
   # before SECTOR_VARS: LAMMPS keeps the first -var of a name)
   ndumps=$(awk -v t="$turns" 'BEGIN {n = int(2 * t + 0.5); print (n < 1 ? 1 : n)}')
