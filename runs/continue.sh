@@ -15,8 +15,7 @@ DECK="" VARS=""
 source "$src/continue.vars"
 d="${2:-/tmp/runs/$name}"
 if [ ! -f "$d/shear.restart.1" ] && [ ! -f "$d/shear.restart.2" ]; then
-  mkdir -p "$d"; cp -r "$src/." "$d/"; gunzip -f "$d"/*.gz
-  mv "$d/shear.restart" "$d/shear.restart.1"
+  "$repo/runs/restore.sh" "$name" "$d"
 fi
 mkdir -p "$d/.decks"; cp -r "$repo/input_scripts" "$repo/tools" "$d/.decks/"
 r=$(ls -t "$d"/shear.restart.[12] | head -1)

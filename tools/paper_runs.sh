@@ -120,9 +120,20 @@ legacy_opts() {  # run_dir geometry
   fi
 }
 
+# A run is finished when its deck wrote its final restart, or when an earlier sitting kept
+# its results (runs/keep.sh: KEPT, no dumps; restored by runs/restore.sh).
+finished() {  # run_dir linear|sector
+  [ -f "$1/split_bottom_$2.restart" ] || [ -f "$1/KEPT" ]
+}
+
+kept() {  # run_dir: its results were kept and are not post-processed again
+  [ -f "$1/KEPT" ] || return 1
+  log "$1: results kept by an earlier sitting (KEPT), not post-processed again"
+}
+
 run_linear() {  # run_dir disp [extra -var ...]: goes on from a restart file if any
   local dir="$1" disp="$2" from=(); shift 2
-  if [ -f "$dir/split_bottom_linear.restart" ]; then log "$dir: done already"; return 0; fi
+  if finished "$dir" linear; then log "$dir: done already"; return 0; fi
   local vars=("$@")
   if ls "$dir"/shear.restart.[12] > /dev/null 2>&1; then
     from=(-var from continue -var restart_file "$(ls -t "$dir"/shear.restart.[12] | head -1)")
@@ -142,6 +153,7 @@ run_linear() {  # run_dir disp [extra -var ...]: goes on from a restart file if 
 }
 
 post_linear_dir() {  # run_dir
+  kept "$1" && return 0
   # shellcheck disable=SC2046
   "$PY" "$REPO_ROOT/post/pipeline.py" "$1" "${LINEAR_POST[@]}" $(legacy_opts "$1" linear) \
     --solver "$BUILD_DIR/liquid-continuum" | tee "$1/summary.txt"
@@ -167,7 +179,7 @@ post_circular() {
 
 run_sector() {  # run_dir model seed ins_seed turns: one rank; goes on from a restart file if any
   local dir="$1" model="$2" seed="$3" ins="$4" turns="$5" from=()
-  if [ -f "$dir/split_bottom_sector.restart" ]; then log "$dir: done already"; return 0; fi
+  if finished "$dir" sector; then log "$dir: done already"; return 0; fi
   if ls "$dir"/shear.restart.[12] > /dev/null 2>&1; then
     from=(-var from continue -var restart_file "$(ls -t "$dir"/shear.restart.[12] | head -1)")
     log "$dir: continuing from ${from[5]}"
@@ -372,6 +384,7 @@ view_until() {  # src dst turns
 }
 
 post_sector_dir() {  # run_dir
+  kept "$1" && return 0
   # shellcheck disable=SC2086
   "$PY" "$REPO_ROOT/post/pipeline.py" "$1" --no-progress ${SECTOR_POST_OPTS:-} --solver "$BUILD_DIR/liquid-continuum" \
     | tee "$1/summary.txt"
@@ -379,7 +392,7 @@ post_sector_dir() {  # run_dir
 
 rate_sector_job() {  # run_dir De mu dt_frac; packed, seed, ins, turns, ndumps, ref_vars: run_rate_sector's
   local d="$1" de="$2" mu="$3" frac="$4" from
-  if [ -f "$d/split_bottom_sector.restart" ]; then log "$d: done already"; return 0; fi
+  if finished "$d" sector; then log "$d: done already"; return 0; fi
   from=(-var from packing -var packing "$packed")
   if ls "$d"/shear.restart.[12] > /dev/null 2>&1; then
     from=(-var from continue -var restart_file "$(ls -t "$d"/shear.restart.[12] | head -1)")
