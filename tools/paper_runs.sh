@@ -34,7 +34,8 @@
 #                                             setting, DISP m (2) each: M2 with mu = 0 (the reference:
 #                                             packing, bridge network, band), M1, film-flow runs at
 #                                             De = $RATE_DE (mu and dt_frac from post/deborah.py mu on the
-#                                             reference), one at half the wall speed at De = $RATE_CHECK_DE;
+#                                             reference), one at half the wall speed with the mu of
+#                                             De = $RATE_CHECK_DE (so at half that De, which RATE_DE holds);
 #                                             all from the reference's packing; then rate.csv, rate.png;
 #                                             RATE_REF=DIR takes a finished run of the reference
 #                                             (e.g. stiffness' E3e6 at the same DISP) instead of running it;
@@ -66,7 +67,7 @@
 #
 # Environment: NP_LINEAR (2) ranks for the linear runs; RUN_TIME_LIMIT (e.g. 55m,
 # empty: none) stops the circular runs after that time (timeout), keeping their
-# dumps; YOUNGS (stiffness sweep); RATE_DE (0.03 0.1 0.3 1 3 10 30 100) and
+# dumps; YOUNGS (stiffness sweep); RATE_DE (0.03 0.1 0.3 0.5 1 3 10 30 100) and
 # SEEDS_DIR (a linear-seeds OUT) or SEED_SCATTER_CSV (runs_table.py CSV of seeds at DISP) and EXTRA_RUNS ("LABEL=RUN_DIR ...", drawn as open
 # symbols) for the stiffness figure; RATE_CHECK_DE (1), RATE_CHECK_SPEED (0.045 m/s) for the rate sweep; RATE_SECTOR_DE
 # and RATE_SECTOR_M1 for its sector points; SECTOR_SEEDS
@@ -296,10 +297,12 @@ run_rate() {  # disp
     | tee "$OUT/plan.txt"
   mapfile -t plan < <("$PY" "$REPO_ROOT/post/deborah.py" mu "$ref" --de "${RATE_DE// /,}" --plain \
                         --calc "$BUILD_DIR/liquid-bridge-calc")
-  # the same De at another wall speed (mu scaled with |gamma_dot|, the reference's band width)
+  # the speed check: the mu of the point at De = RATE_CHECK_DE, at another wall speed; its De
+  # is RATE_CHECK_DE x RATE_CHECK_SPEED / V (|gamma_dot| scales with V at the reference's band
+  # width), which RATE_DE holds too (0.5 by default): the same depletion there if De alone counts
   read -r de mu frac < <("$PY" "$REPO_ROOT/post/deborah.py" mu "$ref" --de "$RATE_CHECK_DE" --plain \
-                           --speed "$RATE_CHECK_SPEED" --calc "$BUILD_DIR/liquid-bridge-calc")
-  local check="$OUT/check_de_${de}_v$RATE_CHECK_SPEED"; mkdir -p "$check"
+                           --calc "$BUILD_DIR/liquid-bridge-calc")
+  local check="$OUT/check_mu_of_de_${de}_v$RATE_CHECK_SPEED"; mkdir -p "$check"
   # RATE_JOBS runs at a time, the longest first: the check (more steps per m), M1, then
   # the film-flow runs from the smallest De (the smallest dt_frac)
   in_pool "$n" rate_check_job "$check" "$disp" "${from[@]}" -var mu "$mu" -var dt_frac "$frac"
@@ -518,7 +521,7 @@ case "$WHAT" in
     wait
     post_circular ;;
   rate)
-    RATE_DE="${RATE_DE:-0.03 0.1 0.3 1 3 10 30 100}"
+    RATE_DE="${RATE_DE:-0.03 0.1 0.3 0.5 1 3 10 30 100}"
     RATE_CHECK_DE="${RATE_CHECK_DE:-1}"; RATE_CHECK_SPEED="${RATE_CHECK_SPEED:-0.045}"
     run_rate "${3:-2}" ;;
   post-linear) post_linear_dir "$OUT/linear_m2" ;;
