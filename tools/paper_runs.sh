@@ -57,6 +57,8 @@
 #                                             $SECTOR_JOBS at a time; the limits: REF and the M1 run on
 #                                             its packing ($RATE_SECTOR_M1, default REF/../m1_s1) up to
 #                                             TURNS; then rate.csv, rate.png
+#   tools/paper_runs.sh status OUT            where the runs in OUT stand (post/run_status.py): finished,
+#                                             kept, how far, the time left, post-processed or not
 #   tools/paper_runs.sh post-linear OUT       post-processing only (also of an unfinished run:
 #   tools/paper_runs.sh post-circular OUT     every dump written so far is used)
 #   tools/paper_runs.sh post-sector OUT [C]   the pipeline on every sector run, with the continuum
@@ -461,6 +463,7 @@ if [ "$WHAT" = rate ] && [ -n "${RATE_REF:-}" ]; then check_rate_ref "$RATE_REF"
 case "$WHAT" in
   linear|linear-seeds|stiffness|settings|circular|rate|sector|rate-sector) prepare_build ;;
   post-linear|post-circular|post-sector) ;;
+  status) exec "$(find_system_python)" "$REPO_ROOT/post/run_status.py" "$OUT" ;;
   *) usage ;;
 esac
 setup_mpi_env
