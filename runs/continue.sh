@@ -13,6 +13,11 @@ src="$repo/runs/$name"
 DECK="" VARS=""
 # shellcheck disable=SC1091
 source "$src/continue.vars"
+if [ -z "$VARS" ]; then
+  echo "runs/continue.sh: ERROR: $src was packed from a sweep (no VARS in continue.vars): restore it with" \
+       "runs/restore.sh and run the sweep's tools/paper_runs.sh command again (runs/README.md)" >&2
+  exit 2
+fi
 d="${2:-/tmp/runs/$name}"
 if [ ! -f "$d/shear.restart.1" ] && [ ! -f "$d/shear.restart.2" ]; then
   "$repo/runs/restore.sh" "$name" "$d"

@@ -106,3 +106,16 @@ def test_restore_of_a_packed_run_and_of_a_run_going_on(tmp_path):
     assert (tmp_path / "here" / "shear.restart.1").read_bytes() == b"newer"
     p = _sh(RESTORE, "nothing", tmp_path / "there", root=tmp_path / "runs")
     assert p.returncode == 2 and "ERROR" in p.stderr
+
+
+def test_continue_refuses_a_run_packed_from_a_sweep(tmp_path):
+    # a sweep's run is continued by the sweep's command (its variables are the tool's), not
+    # by runs/continue.sh, which would run the deck with its defaults
+    runs = tmp_path / "runs"
+    (runs / "sweep" / "de_1").mkdir(parents=True)
+    (runs / "sweep" / "de_1" / "continue.vars").write_text('DECK=split_bottom_linear.in\nVARS=""\n')
+    shutil.copy(os.path.join(REPO, "runs", "continue.sh"), runs / "continue.sh")
+    p = subprocess.run(["bash", str(runs / "continue.sh"), "sweep/de_1", str(tmp_path / "d")],
+                       capture_output=True, text=True, timeout=60, env={"PATH": "/usr/bin:/bin"})
+    assert p.returncode == 2 and "packed from a sweep" in p.stderr, p.stderr
+    assert not (tmp_path / "d").exists()
