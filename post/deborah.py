@@ -115,8 +115,10 @@ def crossover_de(z, radius, c):
 # ------------------------------------------------------------ a run's numbers ---
 
 def first_dump(run_dir, pattern):
-    paths = sorted(glob.glob(os.path.join(run_dir, pattern)), key=dumpio.natural_key)
-    return paths
+    """The run's dumps matching PATTERN, also gzipped (a committed run, or a view of one:
+    post/run_view.py links to the .gz), in the order of their steps."""
+    paths = glob.glob(os.path.join(run_dir, pattern)) + glob.glob(os.path.join(run_dir, pattern + ".gz"))
+    return sorted(paths, key=dumpio.natural_key)
 
 
 def network_of_run(run_dir, settings):

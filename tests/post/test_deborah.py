@@ -12,6 +12,7 @@ The real calculator (when built) is compared with the toroidal approximation of
 doc/physics.md section 2, computed here in closed form.
 """
 
+import gzip
 import json
 import math
 import os
@@ -125,6 +126,26 @@ def test_de_of_a_run(tmp_path, stub):
     assert res["mu_max"] == pytest.approx(1.0 / (1e-5 * 4 * 31.62278 * 1.581139e13), rel=1e-4)
     assert res["De_min"] == pytest.approx(7.253866 * 10.54093e-5, rel=1e-4)
     assert "De = |gamma_dot| tau_eq = 1.91" in p.stdout
+
+
+def test_de_of_a_run_with_gzipped_dumps(tmp_path, stub):
+    # a committed run (runs/) holds its dumps gzipped, and a view of it (post/run_view.py)
+    # links to them: the grain count and the stability come from the .gz as from the dumps
+    plain = make_run(str(tmp_path / "plain"))
+    packed = make_run(str(tmp_path / "packed"))
+    for f in ("atoms.200.dump", "bridges.200.dump"):
+        path = os.path.join(packed, f)
+        with open(path, "rb") as src, gzip.open(path + ".gz", "wb") as dst:
+            dst.write(src.read())
+        os.remove(path)
+    res = []
+    for d in (plain, packed):
+        out = tmp_path / (os.path.basename(d) + ".json")
+        p = run_script("deborah.py", "de", d, "--calc", stub, "--json", out)
+        assert p.returncode == 0, p.stderr
+        res.append(json.loads(out.read_text()))
+    assert res[1]["network"]["grains"] == 100
+    assert res[1]["De"] == res[0]["De"] and res[1]["stability"]["S"] == res[0]["stability"]["S"]
 
 
 def test_de_of_a_circular_run_takes_omega_times_the_band_centre(tmp_path, stub):
