@@ -705,6 +705,7 @@ void FixLiquidBridge::setup(int) {
   rebuild_pending_ = false;
   for (int i = 0; i < atom->nlocal; ++i) history_tag_[i] = atom->tag[i];
   check_bridges_in_reach();
+  history_in_list_ = true;
   if (model_ == Model::Suction) suction_step(true);
   else if (mu_ > 0.0) check_film_flow_stability();
   if (file_every_ > 0 && !file_opened_) {
@@ -734,7 +735,10 @@ void FixLiquidBridge::post_run() {
             "a pass of the fix%s\n", pair_list_steps_, own_pass_steps_,
             check_contacts_ ? " (every pair loop's list checked against a pass)" : "");
   }
-  if (!initialized_ || !pair_) return;
+  if (!initialized_ || !pair_) {
+    history_in_list_ = false;
+    return;
+  }
   measure_before_rebuild();  // grains may be deleted before the next run
   for (int i = 0; i < atom->nlocal; ++i) history_tag_[i] = atom->tag[i];
   // Store the contact history with the grains now, while the neighbour list
@@ -742,7 +746,22 @@ void FixLiquidBridge::post_run() {
   // after commands between runs (displace_atoms, create_atoms) may have
   // moved grains between processors or reordered them, so that the list's
   // indices point at other grains.
+  store_history_with_grains();
+}
+
+// LIGGGHTS copies the contact history from the neighbour list to the grains
+// (FixContactHistory's partner arrays) before each rebuild, and a restart
+// file holds that copy. A restart written during a run (`restart N`) forces a
+// rebuild at the start of its step, so without this the file would hold the
+// bridges of the step before, next to the films, positions and balance of
+// its own step: the liquid this step moved between bridges and films would
+// be counted twice or lost when the run goes on from the file (M1 stopped
+// there with "liquid was lost unaccounted"). Between runs the copy is current
+// (post_run) and the list may not be built yet (after read_restart): no copy.
+void FixLiquidBridge::store_history_with_grains() {
+  if (!history_in_list_ || !pair_) return;
   if (FixContactHistory* history = pair_->get_fix_history()) history->pre_exchange();
+  history_in_list_ = false;
 }
 
 // Every rebuild step, before LIGGGHTS' exchange (which drops the grains that
@@ -1053,6 +1072,7 @@ void FixLiquidBridge::initialise_bridges() {
 }
 
 void FixLiquidBridge::post_force(int) {
+  history_in_list_ = true;  // (again after a restart file written in the run)
   pair_list_usable_ = !rebuild_pending_;  // a reconciliation may change volumes
   if (rebuild_pending_) {
     reconcile_after_rebuild();
@@ -1598,6 +1618,8 @@ int FixLiquidBridge::size_restart(int) { return 2; }
 int FixLiquidBridge::maxsize_restart() { return 2; }
 
 void FixLiquidBridge::write_restart(FILE* fp) {
+  // (every processor, before LIGGGHTS packs the grains' per-atom data)
+  store_history_with_grains();
   const std::vector<double> state = global_state();
   if (comm->me == 0) {
     const int size = static_cast<int>(state.size() * sizeof(double));

@@ -169,6 +169,9 @@ class FixLiquidBridge : public Fix {
   bool before_valid_ = false;
   double before_total_ = 0.0, before_grains_ = 0.0;
   bool rebuild_pending_ = false;
+  // A run is on: each bridge's volume lives in the neighbour list's contact
+  // history; LIGGGHTS' per-grain copy of it is from the last rebuild.
+  bool history_in_list_ = false;
   // Output file (rank 0).
   FILE* file_ = nullptr;
   std::string adopted_file_path_;  // file of the fix this one replaced
@@ -192,6 +195,7 @@ class FixLiquidBridge : public Fix {
 
   void parse_arguments(int narg, char** arg);
   [[noreturn]] void fail_all(const char* message);
+  void store_history_with_grains();
   [[noreturn]] void fail_one(const char* message);
   void adopt_state_of_replaced_fix();
   void warn_if_setup_changed();

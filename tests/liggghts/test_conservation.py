@@ -199,3 +199,61 @@ def test_pair_loop_contact_list_is_the_fix_pass(model, nprocs, monkeypatch):
     run = run_deck("wet_shear.in", nprocs, dict(SHEAR, nsteps=nsteps, model=model, **extra))
     assert_pair_lists_checked(run, nsteps)
     assert run.last("f_liquid[5]") > 100, "the check needs ruptures"
+
+
+# --- restart files written during a run ---------------------------------------
+# LIGGGHTS writes `restart N` files at the end of a step, but its per-grain copy
+# of the contact history dates from the rebuild at the step's start: until
+# 2026-12-21 such a file held the bridges of the step before, next to the films
+# and positions of its own step (an M1 run continued from one stopped with
+# "liquid was lost unaccounted"). Every file of a window with ruptures must hold
+# exactly the bridges the run had at its step.
+N_WRITE, WINDOW = 500, 20  # (ruptures on most steps there)
+READ_AT_SETUP = ('compute br all liquid/bridge/local\n'
+                 'dump bridges all local 1 ${{dumpdir}}/read_{step}.dump c_br[1] c_br[2] c_br[3] c_br[4] '
+                 'c_br[5] c_br[6] c_br[7] c_br[8] c_br[9]\n'
+                 'dump_modify bridges format "%.0f %.0f %.15e %.15e %.15e %.15e %.15e %.15e %.15e"\n'
+                 'run 0\n')
+
+
+def volumes(path):
+    step, rows = read_local_dump(path)[-1]
+    return step, {(int(min(r[0], r[1])), int(max(r[0], r[1]))): r[5] for r in rows if r[5] > 0}
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_restart_written_in_a_run_holds_its_own_steps_bridges(nprocs, tmp_path):
+    text = (DECKS / "wet_shear.in").read_text()
+    run_line = "run             ${nsteps}"
+    assert text.count(run_line) == 1
+    text = text.replace(run_line, run_line + "\n"
+                        "undump bridges\n"
+                        "dump each all local 1 ${dumpdir}/run_*.dump c_br[1] c_br[2] c_br[3] c_br[4] c_br[5] "
+                        "c_br[6] c_br[7] c_br[8] c_br[9]\n"
+                        'dump_modify each format "%.0f %.0f %.15e %.15e %.15e %.15e %.15e %.15e %.15e"\n'
+                        "restart 1 ${dumpdir}/in_run.*\n"
+                        "run " + str(WINDOW) + "\n")
+    first = run_deck(write_deck(text, tmp_path), nprocs, dict(SHORT, nsteps=N_WRITE),
+                     workdir=str(tmp_path))
+    assert first.returncode == 0, first.output[-3000:]
+    rows = [r for r in first.thermo if r["Step"] >= N_WRITE]
+    # the window moved liquid: ruptures and formations happened in it
+    assert rows[-1]["f_liquid[5]"] > rows[0]["f_liquid[5]"] and rows[-1]["f_liquid[6]"] > rows[0]["f_liquid[6]"]
+    reader = (DECKS / "wet_shear_restart.in").read_text()
+    assert "read_restart    ${dumpdir}/wet_shear.restart" in reader
+    changed = 0
+    for step in range(N_WRITE + 1, N_WRITE + WINDOW + 1):
+        deck = reader.replace("${dumpdir}/wet_shear.restart", "${dumpdir}/in_run.%d" % step)
+        deck = deck.replace("run             ${nsteps}", READ_AT_SETUP.format(step=step))
+        path = tmp_path / ("read_%d.in" % step)
+        path.write_text(deck)
+        back = run_deck(str(path), nprocs, {"wall_speed": 1.0, "thermo_every": 1}, workdir=str(tmp_path))
+        assert back.returncode == 0, back.output[-3000:]
+        s_run, run_bridges = volumes(tmp_path / ("run_%d.dump" % step))
+        s_read, read_bridges = volumes(tmp_path / ("read_%d.dump" % step))
+        assert s_run == s_read == step
+        assert set(read_bridges) == set(run_bridges), (step, sorted(set(read_bridges) ^ set(run_bridges))[:6])
+        assert all(read_bridges[k] == run_bridges[k] for k in run_bridges), step  # bit for bit
+        _, before = volumes(tmp_path / ("run_%d.dump" % (step - 1)))
+        changed += before != run_bridges
+    assert changed >= 3, changed  # steps whose bridges differed from the step before
