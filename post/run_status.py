@@ -21,7 +21,7 @@ import numpy as np
 from postutil import HelpFormatter, PostError, run_main, write_csv
 from runinfo import find_liquid_source, liquid_series, read_run_settings
 
-STATES = {"finished": 0, "kept": 1, "running": 2, "not started": 3}
+STATES = {"finished": 0, "kept": 1, "running": 2, "not started": 3, "view": 4}
 
 
 def run_dirs(paths):
@@ -98,7 +98,10 @@ def status_of(run_dir, now=None):
     if restart:
         row["restart_age"] = (now - os.path.getmtime(restart)) / 60.0
     left = cpu_left(os.path.normpath(run_dir) + ".screen")
-    if final:
+    if s.get("view_of"):
+        row["state"] = "view"  # post/run_view.py: another run cut at a shear
+        row["view_of"] = os.path.basename(os.path.normpath(s["view_of"]))
+    elif final:
         row["state"] = "finished"
     elif kept:
         row["state"] = "kept"
@@ -118,6 +121,9 @@ def describe(row):
             state = "kept (results of a finished run, runs/keep.sh)"
     elif row["state"] == "not started":
         state = "not started"
+    elif row["state"] == "view":
+        state = "a view of %s cut at %.3g %s (post/run_view.py)%s" % (
+            row["view_of"], row["target"], row["unit"], ", post-processed" if row["post"] else "")
     else:
         frac = row["shear"] / row["target"] if row["target"] > 0 else math.nan
         state = "at %.3g of %g %s (%.0f %%), step %d" % (row["shear"], row["target"], row["unit"], 100 * frac,
@@ -140,9 +146,10 @@ def main(argv=None):
     rows = [status_of(d) for d in run_dirs(args.dirs)]
     for r in rows:
         print(describe(r))
-    print("%d runs: %d finished, %d kept, %d to go on, %d not started"
-          % (len(rows), sum(r["state"] == "finished" for r in rows), sum(r["state"] == "kept" for r in rows),
-             sum(r["state"] == "running" for r in rows), sum(r["state"] == "not started" for r in rows)))
+    count = {k: sum(r["state"] == k for r in rows) for k in STATES}
+    print("%d runs: %d finished, %d kept, %d to go on, %d not started" % (
+        len(rows), count["finished"], count["kept"], count["running"], count["not started"])
+        + (", %d views of other runs" % count["view"] if count["view"] else ""))
     if args.csv:
         cols = ("state", "mu", "target", "shear", "step", "balance", "cpu_left", "restart_age", "post")
         write_csv(args.csv, {k: np.array([float(STATES[r[k]]) if k == "state" else float(r[k]) for r in rows])

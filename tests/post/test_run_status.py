@@ -45,22 +45,25 @@ def test_status_of_a_sweep(tmp_path):
     os.makedirs(out / "d_new")
     json.dump({"model": "migration", "mu": 1e-14, "disp": 2}, open(out / "d_new" / "run.json", "w"))
     os.remove(os.path.join(going, "post", "summary.json"))
+    view = make_run(str(out / "e_view"))  # a run cut at a shear: never "going on"
+    _set(view, view_of=str(tmp_path / "elsewhere" / "long_run"), view_last_step=200, disp=1, shear_unit="m")
 
     csv = tmp_path / "status.csv"
     p = run_script("run_status.py", str(out), "--csv", str(csv))
     assert p.returncode == 0, p.stderr
     lines = p.stdout.strip().split("\n")
-    assert [w.split()[0] for w in lines[:4]] == ["a_done", "b_kept", "c_going", "d_new"]
+    assert [w.split()[0] for w in lines[:5]] == ["a_done", "b_kept", "c_going", "d_new", "e_view"]
     assert "finished and post-processed" in lines[0]
     assert "kept" in lines[1] and "suction" in lines[1]
     assert "at 0.4 of 2 m (20 %), step 200" in lines[2], lines[2]
     assert "newest restart 10 min old" in lines[2] and "50 min left at its last thermo line" in lines[2], lines[2]
     assert "not started" in lines[3]
-    assert lines[4] == "4 runs: 1 finished, 1 kept, 1 to go on, 1 not started"
+    assert "a view of long_run cut at 1 m" in lines[4], lines[4]
+    assert lines[5] == "5 runs: 1 finished, 1 kept, 1 to go on, 1 not started, 1 views of other runs"
     t = read_csv(str(csv))
-    assert list(t["state"]) == [0, 1, 2, 3]
+    assert list(t["state"]) == [0, 1, 2, 3, 4]
     assert t["shear"][2] == pytest.approx(0.4) and t["cpu_left"][2] == pytest.approx(50.0)
-    assert list(t["post"]) == [1, 1, 0, 0]
+    assert list(t["post"]) == [1, 1, 0, 0, 1]
 
 
 def test_status_of_a_folder_without_runs(tmp_path):
