@@ -26,7 +26,9 @@ single read of the run's dumps; fig2b alone reads the one snapshot it shows.
   figures.py rate  --table rate.csv [--mark LABEL=DE ...] --out rate.png
       Rate dependence: band depletion and the band/outside ratios of bridge liquid and
       bridge number vs De (log axis), from deborah.py table; M1 and M2 (mu = 0) as
-      horizontal lines, runs at the same mu and speed (seeds) as mean and sd.
+      horizontal lines, runs at the same mu and speed (seeds) as mean and sd; --sector-table:
+      a second cell's sweep (the circular sector) drawn with its own limits on the depletion
+      panel, and a third panel with each cell's depletion over its own M2 (mu = 0).
   figures.py stiffness --fit FIT.json [--extra LABEL=CSV ...] --out stiffness.png
       C (both definitions) vs P/E with the straight line runs_table.py --extrapolate-rigid
       fitted and its intercept (rigid grains) with the standard error; error bars the
@@ -362,23 +364,69 @@ def rate_points(t):
     return points
 
 
-def rate(args):
-    """Band depletion and band/outside ratios vs De, with the two limits as lines."""
-    t = read_csv(args.table)
+def rate_table_points(path):
+    """The points of one deborah.py table (rate_points) and its film-flow points with a De."""
+    t = read_csv(path)
     require_columns(t, ["kind", "mu", "speed", "De"] + [q + e for q in RATE_QUANTITIES for e in ("", "_err")],
-                    args.table)
+                    path)
     points = rate_points(t)
     film = [p for p in points if p["kind"] == "film" and math.isfinite(p["De"]) and p["De"] > 0]
     if not film:
-        raise PostError("%s: no run with film flow (mu > 0) and a finite De" % args.table)
+        raise PostError("%s: no run with film flow (mu > 0) and a finite De" % path)
+    return points, film
+
+
+def rate_limit(points, kind, q):
+    """Mean and error of one limit (kind m2 or m1) in quantity q: one run its own error,
+    several their sd; (nan, nan) when the table has none."""
+    lim = [p for p in points if p["kind"] == kind and math.isfinite(p[q])]
+    if not lim:
+        return math.nan, math.nan
+    m = float(np.mean([p[q] for p in lim]))
+    e = lim[0][q + "_err"] if len(lim) == 1 else float(np.std([p[q] for p in lim], ddof=1))
+    return m, e
+
+
+def draw_rate_limits(ax, points, q, f, color, what):
+    """The M2 (mu = 0) and M1 limits of quantity q as horizontal lines, their error as a band."""
+    for kind, ls, name in (("m2", "--", "M2, mu = 0"), ("m1", ":", "M1")):
+        m, e = rate_limit(points, kind, q)
+        if not math.isfinite(m):
+            continue
+        ax.axhline(f * m, color=color, ls=ls, lw=1.2, label="%s: %s" % (name, what))
+        if math.isfinite(e):
+            ax.axhspan(f * (m - e), f * (m + e), color=color, alpha=0.08, lw=0)
+
+
+def relative_depletion(points, film):
+    """Each film-flow point's depletion over its cell's M2 (mu = 0) depletion, with the two
+    relative errors added in quadrature (independent runs). Raises when there is no M2."""
+    m, e = rate_limit(points, "m2", "depletion")
+    if not math.isfinite(m) or m == 0:
+        raise PostError("a table drawn relative to M2 needs an M2 run (mu = 0) with a depletion")
+    d = np.array([p["depletion"] for p in film])
+    d_err = np.array([p["depletion_err"] for p in film])
+    rel = d / m
+    err = np.hypot(np.where(np.isfinite(d_err), d_err, 0.0) / m, rel * (e / m if math.isfinite(e) else 0.0))
+    return rel, err
+
+
+def rate(args):
+    """Band depletion and band/outside ratios vs De, with the two limits as lines."""
+    points, film = rate_table_points(args.table)
+    sector = rate_table_points(args.sector_table) if args.sector_table else None
     speeds = sorted({p["speed"] for p in film}, key=lambda v: -sum(q["speed"] == v for q in film))
     plt = _pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.2), constrained_layout=True)
-    de_all = [p["De"] for p in film]
+    fig, axes = plt.subplots(1, 3 if sector else 2, figsize=(15.5 if sector else 10.5, 4.2),
+                             constrained_layout=True)
+    de_all = [p["De"] for p in film] + ([p["De"] for p in sector[1]] if sector else [])
     lo, hi = min(de_all) / 3, max(de_all) * 3
     panels = ((axes[0], (("depletion", 100.0, "C3", "band depletion"),), "band depletion [%]"),
               (axes[1], (("liquid_ratio", 1.0, "C3", "bridge liquid"), ("bridge_ratio", 1.0, "C0", "bridge number")),
                "band / outside (per volume)"))
+    if sector:
+        panels += ((axes[2], (), "band depletion / the cell's M2 (mu = 0) depletion"),)
+        draw_rate_relative(axes[2], (points, film), sector, args.sector_label)
     markers = "osD^v"
     drawn = {"De": [], "speed": [], "n": []}
     for q in RATE_QUANTITIES:
@@ -397,16 +445,11 @@ def rate(args):
                 ax.errorbar([p["De"] for p in sel], [f * p[q] for p in sel], yerr=err,
                             fmt=markers[k % len(markers)] + ("-" if k == 0 else ""), color=color, ms=5, capsize=2,
                             mfc=color if k == 0 else "white",
-                            label="%s, V = %g m/s" % (what, v) if len(speeds) > 1 else what)
-            for kind, ls, name in (("m2", "--", "M2, mu = 0"), ("m1", ":", "M1")):
-                lim = [p for p in points if p["kind"] == kind and math.isfinite(p[q])]
-                if not lim:
-                    continue
-                m = float(np.mean([p[q] for p in lim]))
-                e = lim[0][q + "_err"] if len(lim) == 1 else float(np.std([p[q] for p in lim], ddof=1))
-                ax.axhline(f * m, color=color, ls=ls, lw=1.2, label="%s: %s" % (name, what))
-                if math.isfinite(e):
-                    ax.axhspan(f * (m - e), f * (m + e), color=color, alpha=0.08, lw=0)
+                            label=("%s, V = %g m/s" % (what, v) if len(speeds) > 1 else what)
+                            + (", linear cell" if sector and ax is axes[0] else ""))
+            draw_rate_limits(ax, points, q, f, color, what)
+        if sector and ax is axes[0]:
+            draw_rate_sector(ax, sector, args.sector_label)
         for spec in args.mark:
             if "=" not in spec:
                 raise PostError("--mark %r: expected LABEL=DE" % spec)
@@ -432,7 +475,45 @@ def rate(args):
     fig.savefig(args.out, dpi=args.dpi)
     plt.close(fig)
     if args.csv:
+        if sector:
+            drawn["cell"] = [0] * len(film) + [1] * len(sector[1])
+            for key in ("De", "speed", "n") + tuple(q + e for q in RATE_QUANTITIES for e in ("", "_err")):
+                drawn[key] += [p[key] for p in sector[1]]
+            for k, (pts, flm) in enumerate(((points, film), sector)):
+                rel, err = relative_depletion(pts, flm)
+                drawn.setdefault("relative_depletion", []).extend(rel)
+                drawn.setdefault("relative_depletion_err", []).extend(err)
         write_csv(args.csv, {k: np.array(v, float) for k, v in drawn.items()})
+
+
+def draw_rate_sector(ax, sector, label):
+    """A second cell's film-flow depletion (squares) and its limits, in another colour."""
+    points, film = sector
+    sel = sorted(film, key=lambda p: p["De"])
+    err = np.array([100.0 * p["depletion_err"] for p in sel], float)
+    ax.errorbar([p["De"] for p in sel], [100.0 * p["depletion"] for p in sel],
+                yerr=np.where(np.isfinite(err), err, 0.0) if np.isfinite(err).any() else None,
+                fmt="s-", color="C1", ms=5, capsize=2, label="band depletion, %s" % label)
+    draw_rate_limits(ax, points, "depletion", 100.0, "C1", label)
+
+
+def draw_rate_relative(ax, main, sector, label):
+    """Each cell's depletion over its own M2 depletion: 1 is M2's, about 0 M1's."""
+    for (points, film), color, marker, name in ((main, "C3", "o", "linear cell"), (sector, "C1", "s", label)):
+        rel, err = relative_depletion(points, film)
+        de, speed = np.array([p["De"] for p in film]), np.array([p["speed"] for p in film])
+        # the cell's most common speed joined by a line; runs at another speed (the speed
+        # check) as open symbols
+        values, counts = np.unique(speed, return_counts=True)
+        for v in values:
+            sel = np.flatnonzero(speed == v)
+            sel = sel[np.argsort(de[sel])]
+            main_speed = v == values[np.argmax(counts)]
+            ax.errorbar(de[sel], rel[sel], yerr=err[sel], fmt=marker + ("-" if main_speed else ""), color=color,
+                        mfc=color if main_speed else "white", ms=5, capsize=2,
+                        label=name if main_speed else "%s, V = %g m/s" % (name, v))
+    ax.axhline(1.0, color="0.3", ls="--", lw=1.0, label="M2, mu = 0")
+    ax.axhline(0.0, color="0.3", ls=":", lw=1.0)
 
 
 # ----------------------------------------------------------- cost, C(z) ---
@@ -812,6 +893,9 @@ def build_parser():
     fr.add_argument("--mark", action="append", default=[], metavar="LABEL=DE",
                     help="mark a De on the axis (e.g. the paper's cases, deborah.py paper); repeat")
     fr.add_argument("--de-c", type=float, help="mark the continuum crossover De_c (deborah.py de)")
+    fr.add_argument("--sector-table", help="CSV of deborah.py table of a second cell (the circular sector), "
+                    "drawn with its own limits and relative to its own M2")
+    fr.add_argument("--sector-label", default="sector", help="legend name of --sector-table's cell")
     fr.add_argument("--title", help="figure title")
     fr.add_argument("--csv", help="also write the drawn points (film-flow runs) as CSV")
 

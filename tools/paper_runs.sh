@@ -72,7 +72,8 @@
 # dumps; YOUNGS (stiffness sweep); RATE_DE (0.03 0.1 0.3 0.5 1 3 10 30 100) and
 # SEEDS_DIR (a linear-seeds OUT) or SEED_SCATTER_CSV (runs_table.py CSV of seeds at DISP) and EXTRA_RUNS ("LABEL=RUN_DIR ...", drawn as open
 # symbols) for the stiffness figure; RATE_CHECK_DE (1), RATE_CHECK_SPEED (0.045 m/s) for the rate sweep; RATE_SECTOR_DE
-# and RATE_SECTOR_M1 for its sector points; SECTOR_SEEDS
+# and RATE_SECTOR_M1 for its sector points, RATE_SECTOR_TABLE (their rate.csv, drawn in the linear
+# sweep's rate.png with their own limits); SECTOR_SEEDS
 # and LINEAR_SEEDS (seed:ins_seed pairs), LIQUID_SAMPLE (0.01724 = 0.01 / 0.58, the deck's phi_est), SECTOR_JOBS, SECTOR_C and SECTOR_POST_OPTS (more pipeline options,
 # e.g. --n-windows 3 for an unfinished run) for the sector; a run folder that
 # already has a final restart is not run again (delete it to rerun), one with
@@ -327,8 +328,12 @@ p = json.load(open(sys.argv[1])); r = json.load(open(sys.argv[2]))
 for name, c in p["cases"].items():
     print("--mark=%s (a)=%g" % (name, c["De_grain"])); print("--mark=%s (b)=%g" % (name, c["De_band"]))
 if r.get("De_c"): print("--de-c=%g" % r["De_c"])' "$OUT/paper.json" "$OUT/reference.json")
-  "$PY" "$REPO_ROOT/post/figures.py" rate --table "$OUT/rate.csv" "${marks[@]}" --out "$OUT/rate.png" \
-    --csv "$OUT/rate_drawn.csv"
+  # RATE_SECTOR_TABLE: a rate-sector OUT's rate.csv, drawn with the linear sweep (its own limits,
+  # and both cells' depletion over their own M2)
+  local sector=()
+  if [ -n "${RATE_SECTOR_TABLE:-}" ]; then sector=(--sector-table "$RATE_SECTOR_TABLE"); fi
+  "$PY" "$REPO_ROOT/post/figures.py" rate --table "$OUT/rate.csv" "${marks[@]}" "${sector[@]}" \
+    --out "$OUT/rate.png" --csv "$OUT/rate_drawn.csv"
 }
 
 # C against P/E and its rigid-grain extrapolation (stiffness.txt, .csv, _fit.json, .png); the

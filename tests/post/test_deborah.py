@@ -340,3 +340,39 @@ def test_rate_figure_with_points_without_scatter(tmp_path):
     assert out.stat().st_size > 10000
     d = read_csv(str(drawn))
     assert list(d["De"]) == [0.7, 7.0] and np.isnan(d["depletion_err"]).all()
+
+
+def test_rate_figure_with_a_sector_table(tmp_path, stub):
+    """--sector-table: the second cell's film-flow points are appended to the drawn CSV
+    (cell 1), and every point's depletion is also given over its own cell's M2 depletion,
+    with the two errors added in quadrature."""
+    runs = synthetic_sweep(tmp_path)
+    csv = tmp_path / "rate.csv"
+    assert run_script("deborah.py", "table", *runs, "--calc", stub, "--csv", csv).returncode == 0
+    nan = math.nan
+    cols = {"kind": [1, 2, 0, 0], "mu": [0, 0, 1e-13, 1e-14], "speed": [0.1] * 4, "De": [nan, nan, 0.06, 0.6],
+            "tau_eq": [nan, nan, 0.02, 0.2], "depletion": [0.40, -0.01, 0.05, 0.20],
+            "depletion_err": [0.04, 0.008, 0.015, nan], "liquid_ratio": [0.6, 1.0, 0.95, 0.8],
+            "liquid_ratio_err": [0.01] * 4, "bridge_ratio": [0.9] * 4, "bridge_ratio_err": [0.01] * 4}
+    sector = tmp_path / "sector.csv"
+    write_csv(str(sector), {k: np.array(v, float) for k, v in cols.items()})
+    out, drawn = tmp_path / "rate.png", tmp_path / "drawn.csv"
+    p = run_script("figures.py", "rate", "--table", csv, "--sector-table", sector, "--sector-label", "sector",
+                   "--out", out, "--csv", drawn)
+    assert p.returncode == 0, p.stderr
+    assert out.stat().st_size > 10000
+    d = read_csv(str(drawn))
+    assert list(d["cell"]) == [0, 0, 0, 0, 1, 1]
+    assert list(d["De"][4:]) == [0.06, 0.6]
+    # linear cell: M2 depletion 0.45 (its height error 0.1, synthetic_sweep)
+    k = int(np.argmin(np.abs(d["De"][:4] - 0.1911562)))
+    assert d["relative_depletion"][k] == pytest.approx(0.12 / 0.45)
+    # sector: 0.05 / 0.40 with (0.015 / 0.40, 0.125 x 0.04 / 0.40) in quadrature
+    assert d["relative_depletion"][4] == pytest.approx(0.125)
+    assert d["relative_depletion_err"][4] == pytest.approx(math.hypot(0.015 / 0.4, 0.125 * 0.1))
+    # a point without scatter keeps only M2's share
+    assert d["relative_depletion_err"][5] == pytest.approx(0.5 * 0.1)
+    cols["kind"] = [0, 2, 0, 0]
+    write_csv(str(sector), {k: np.array(v, float) for k, v in cols.items()})
+    bad = run_script("figures.py", "rate", "--table", csv, "--sector-table", sector, "--out", out)
+    assert bad.returncode == 1 and "M2" in bad.stderr
