@@ -28,7 +28,9 @@ single read of the run's dumps; fig2b alone reads the one snapshot it shows.
       bridge number vs De (log axis), from deborah.py table; M1 and M2 (mu = 0) as
       horizontal lines, runs at the same mu and speed (seeds) as mean and sd; --sector-table:
       a second cell's sweep (the circular sector) drawn with its own limits on the depletion
-      panel, and a third panel with each cell's depletion over its own M2 (mu = 0).
+      panel, and a third panel with each cell's depletion over its own M2 (mu = 0); prints
+      each cell's De_half, where that ratio crosses 1/2 (log-interpolated, with the range
+      its error bars give).
   figures.py stiffness --fit FIT.json [--extra LABEL=CSV ...] --out stiffness.png
       C (both definitions) vs P/E with the straight line runs_table.py --extrapolate-rigid
       fitted and its intercept (rigid grains) with the standard error; error bars the
@@ -411,6 +413,29 @@ def relative_depletion(points, film):
     return rel, err
 
 
+def half_crossing(de, rel):
+    """The De at which rel (ascending De) first reaches 0.5 from below, linear in log De
+    between the two points around it; nan when it does not cross inside the points."""
+    for k in range(len(de) - 1):
+        if rel[k] < 0.5 <= rel[k + 1]:
+            t = (0.5 - rel[k]) / (rel[k + 1] - rel[k])
+            return float(np.exp(np.log(de[k]) + t * (np.log(de[k + 1]) - np.log(de[k]))))
+    return math.nan
+
+
+def half_depletion_de(points, film):
+    """Where a cell's depletion is half its M2 (mu = 0) depletion: (De_half, low, high), from
+    the points at the cell's most common speed; low and high where rel + err and rel - err
+    cross 0.5 (nan when they do not cross inside the points)."""
+    rel, err = relative_depletion(points, film)
+    speed = np.array([p["speed"] for p in film])
+    values, counts = np.unique(speed, return_counts=True)
+    sel = np.flatnonzero(speed == values[np.argmax(counts)])
+    sel = sel[np.argsort([film[k]["De"] for k in sel])]
+    de = np.array([film[k]["De"] for k in sel])
+    return half_crossing(de, rel[sel]), half_crossing(de, rel[sel] + err[sel]), half_crossing(de, rel[sel] - err[sel])
+
+
 def rate(args):
     """Band depletion and band/outside ratios vs De, with the two limits as lines."""
     points, film = rate_table_points(args.table)
@@ -474,6 +499,12 @@ def rate(args):
     fig.suptitle(args.title or "rate dependence: film flow against shear", fontsize=9)
     fig.savefig(args.out, dpi=args.dpi)
     plt.close(fig)
+    if rate_limit(points, "m2", "depletion")[0] > 0:
+        cells = (("linear cell", (points, film)),) + (((args.sector_label, sector),) if sector else ())
+        for name, (pts, flm) in cells:
+            half, low, high = half_depletion_de(pts, flm)
+            print("%s: depletion at half its M2 (mu = 0) value at De = %.3g (%.3g .. %.3g from the error bars; "
+                  "log-interpolated, nan: not crossed inside the points)" % (name, half, low, high))
     if args.csv:
         if sector:
             drawn["cell"] = [0] * len(film) + [1] * len(sector[1])

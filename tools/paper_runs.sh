@@ -333,7 +333,7 @@ if r.get("De_c"): print("--de-c=%g" % r["De_c"])' "$OUT/paper.json" "$OUT/refere
   local sector=()
   if [ -n "${RATE_SECTOR_TABLE:-}" ]; then sector=(--sector-table "$RATE_SECTOR_TABLE"); fi
   "$PY" "$REPO_ROOT/post/figures.py" rate --table "$OUT/rate.csv" "${marks[@]}" "${sector[@]}" \
-    --out "$OUT/rate.png" --csv "$OUT/rate_drawn.csv"
+    --out "$OUT/rate.png" --csv "$OUT/rate_drawn.csv" | tee -a "$OUT/rate.txt"
 }
 
 # C against P/E and its rigid-grain extrapolation (stiffness.txt, .csv, _fit.json, .png); the

@@ -376,3 +376,20 @@ def test_rate_figure_with_a_sector_table(tmp_path, stub):
     write_csv(str(sector), {k: np.array(v, float) for k, v in cols.items()})
     bad = run_script("figures.py", "rate", "--table", csv, "--sector-table", sector, "--out", out)
     assert bad.returncode == 1 and "M2" in bad.stderr
+
+
+def test_half_depletion_de_is_log_interpolated():
+    """De_half: where depletion / M2's crosses 0.5, linear in log De between the points
+    around it; the error bars' crossings bound it; no crossing gives nan."""
+    import figures
+    assert figures.half_crossing(np.array([0.1, 1.0, 10.0]), np.array([0.2, 0.4, 0.8])) == pytest.approx(10 ** 0.25)
+    assert math.isnan(figures.half_crossing(np.array([0.1, 1.0]), np.array([0.6, 0.8])))
+    points = [{"kind": "m2", "depletion": 0.4, "depletion_err": 0.0}]
+    film = [{"kind": "film", "De": de, "speed": 0.09, "depletion": d, "depletion_err": 0.02}
+            for de, d in ((0.1, 0.08), (1.0, 0.16), (10.0, 0.32))]
+    film.append({"kind": "film", "De": 3.0, "speed": 0.045, "depletion": 0.39, "depletion_err": 0.0})
+    half, low, high = figures.half_depletion_de(points, film)
+    # rel 0.2, 0.4, 0.8 (the slow run left out); rel +- 0.05 cross 0.5 between De = 1 and 10
+    # at (0.5 - 0.45) / 0.4 and (0.5 - 0.35) / 0.4 of the decade
+    assert half == pytest.approx(10 ** 0.25)
+    assert low == pytest.approx(10 ** 0.125) and high == pytest.approx(10 ** 0.375)
