@@ -15,6 +15,14 @@
   deborah.py table RUN_DIR ... --csv rate.csv
       one row per run (De, depletion and band/outside ratios with their errors) for
       figures.py rate; M1 runs (model suction) and M2 runs with mu = 0 are marked as limits.
+  deborah.py predict RUN_DIR ... --c-mm2 C --csv prediction.csv
+      the continuum equation with the film flow's diffusivity D_f added,
+      dQ/dt = Laplacian((C |gamma_dot| + D_f) Q) (doc/physics.md section 3), solved for each
+      film-flow run from its own initial state and rate (its post/bins.csv) at the C of the
+      M2 (mu = 0) run and D_f from the run's own tau_eq: its band depletion per window, with
+      no parameter fitted to the run; also the same solve without D_f (what M2's equation
+      gives for that run), so that their ratio can be set against the runs' depletion over
+      M2's.
 
 Definitions (SI units): tau_eq = 1 / (2 z mu |dP/dV|), z = 2 N_bridges / N_grains the
 bridges per grain, |dP/dV| the slope of the Young-Laplace pressure at the mean bridge
@@ -510,6 +518,115 @@ def cmd_table(args):
     print("table -> %s" % args.csv)
 
 
+# ------------------------------------------------------------ predict ---
+
+def film_diffusivity(z, radius, tau):
+    """D_f = (z - 1) R^2 / (3 z tau_eq) [m^2/s], the film flow's diffusivity between grains
+    (doc/physics.md section 3, "Rate dependence"); 0 for tau_eq = inf (mu = 0)."""
+    return 0.0 if not math.isfinite(tau) else (z - 1.0) * radius ** 2 / (3.0 * z * tau)
+
+
+def band_fits(run_dir):
+    """The last window's erf fits of a post-processed run (post/band.csv), as the heights and
+    shear_band.BandFit objects pipeline.depletion measures with."""
+    import shear_band
+    path = os.path.join(run_dir, "post", "band.csv")
+    if not os.path.isfile(path):
+        raise PostError("%s: no post/band.csv (run post/pipeline.py first)" % run_dir)
+    b = read_csv(path)
+    fits = [shear_band.BandFit(a_c=float(a), width=float(w), ok=bool(ok))
+            for a, w, ok in zip(b["a_c"], b["width"], b["ok"])]
+    return [float(z) for z in b["z"]], fits
+
+
+def film_rate_column(bins, d_f, c):
+    """|gamma_dot| + D_f / C where the bins have a rate: C (|gamma_dot| + D_f / C) is the
+    transport coefficient C |gamma_dot| + D_f of the equation with film flow."""
+    rate = np.asarray(bins["gamma_dot"], float)
+    return np.where(np.isfinite(rate), rate + d_f / c, rate)
+
+
+def predict_run(args, run_dir, solver, c):
+    """The continuum's band depletion per window for one run, with and without its D_f."""
+    import continuum
+    import pipeline
+    settings, summary = read_run_settings(run_dir), read_summary(run_dir)
+    bins_path = os.path.join(run_dir, "post", "bins.csv")
+    if not settings or summary is None or not os.path.isfile(bins_path):
+        raise PostError("%s: needs run.json, post/summary.json and post/bins.csv (run post/pipeline.py first)"
+                        % run_dir)
+    res = analyse(args, run_dir)
+    z = res["network"]["bridges_per_grain"]
+    d_f = film_diffusivity(z, res["radius"], res["tau_eq"])
+    zs, fits = band_fits(run_dir)
+    dep = summary.get("depletion") or {}
+    z_min, ef = dep.get("z_min", 3e-3), dep.get("edge_factor", 2.0)
+    geometry = summary.get("geometry", settings.get("geometry", "linear"))
+    bins = read_csv(bins_path)
+    out = {"run": os.path.basename(os.path.normpath(run_dir)), "De": res["De"], "D_f": d_f,
+           "rate": res["rate"], "simulation": dep.get("value", math.nan)}
+    tmp = os.path.join(args.work, out["run"])
+    os.makedirs(tmp, exist_ok=True)
+    bins["gamma_dot_film"] = film_rate_column(bins, d_f, c)
+    write_csv(os.path.join(tmp, "bins_film.csv"), bins)
+    for name, column in (("continuum", "gamma_dot"), ("continuum_film", "gamma_dot_film")):
+        stem = os.path.join(tmp, name)
+        continuum.run_solver(solver, [
+            "--input", os.path.join(tmp, "bins_film.csv"), "--q-column", "bridge_volume_mean",
+            "--rate-column", column, "--time-per-step", repr(summary["dt"]), "--targets", "all",
+            "--z-min-mm", args.z_min_mm, "--steps", args.steps,
+            "--rest-snapshot", "yes" if summary.get("first_snapshot_at_rest", True) else "no",
+            "--C-mm2", repr(c * 1e6), "--output", stem + ".csv"], stem + ".json")
+        sol = read_csv(stem + ".csv")
+        last = int(max(sol["window"]))
+        sel = {k: v[sol["window"] == last] for k, v in sol.items()}
+        out[name] = pipeline._solution_depletion(sel, zs, fits, geometry, z_min, ef, "bridge_volume_mean")
+    return out
+
+
+def qb_fit_c(run_dir):
+    """C [mm^2] of a post-processed run's continuum fit to Q_b (its summary); refused when the
+    fit ran into the edge of its search range (no C then)."""
+    fit = ((read_summary(run_dir) or {}).get("continuum_by_quantity") or {}).get("bridge_volume_mean")
+    if not fit or not fit.get("C_mm2"):
+        raise PostError("%s: no continuum fit to Q_b in post/summary.json (run post/pipeline.py first)" % run_dir)
+    if fit.get("fit_at_range_edge"):
+        raise PostError("%s: its fit to Q_b ran into the edge of the search range (C = %g mm^2): no C to use"
+                        % (run_dir, fit["C_mm2"]))
+    return float(fit["C_mm2"])
+
+
+def cmd_predict(args):
+    import continuum
+    args.no_stability = True
+    solver = continuum.find_solver(args.solver)
+    args.c_source = "--c-mm2"
+    if args.c_mm2 is None and args.c_from:
+        args.c_mm2, args.c_source = qb_fit_c(args.c_from), "the fit to Q_b of %s" % args.c_from
+    if args.c_mm2 is None or args.c_mm2 <= 0:
+        raise PostError("predict needs --c-mm2 > 0 or --c-from RUN: the C of the M2 (mu = 0) run's fit to Q_b")
+    c = args.c_mm2 * 1e-6
+    print("C = %.4g mm^2 (%s)" % (args.c_mm2, args.c_source))
+    if args.reference and args.band_width_mm is None:  # De as in `table`
+        w, _ = band_width_of_run(args.reference, read_run_settings(args.reference))
+        args.band_width_mm = w * 1e3 if w is not None else None
+    args.work = args.work or os.path.join(os.path.dirname(os.path.abspath(args.csv)), "predict_work")
+    rows = []
+    for d in args.runs:
+        r = predict_run(args, d, solver, c)
+        rows.append(r)
+        print("%-24s De = %-8.3g D_f = %-9.3g mm^2/s (C |gamma_dot| = %.3g mm^2/s at the centre): band depletion "
+              "%5.1f %% simulated, continuum %5.1f %% without D_f, %5.1f %% with it (ratio %.3f)"
+              % (r["run"][:24], r["De"], r["D_f"] * 1e6, c * r["rate"] * 1e6, 100 * r["simulation"],
+                 100 * r["continuum"], 100 * r["continuum_film"], r["continuum_film"] / r["continuum"]))
+    cols = {k: np.array([r[k] for r in rows], float) for k in ("De", "D_f", "simulation", "continuum",
+                                                                "continuum_film")}
+    cols["ratio"] = cols["continuum_film"] / cols["continuum"]
+    cols["C"] = np.full(len(rows), c)
+    write_csv(args.csv, cols, ("De", "D_f", "C", "simulation", "continuum", "continuum_film", "ratio"))
+    print("prediction (C = %.4g mm^2) -> %s" % (args.c_mm2, args.csv))
+
+
 # ------------------------------------------------------------ main ---
 
 def add_settings_options(p):
@@ -567,6 +684,19 @@ def main(argv=None):
     q.add_argument("--reference", help="run folder whose band width W is used for every run (the M2, mu = 0 "
                                        "run: W then does not scatter with each run's fit; default: each run's own)")
     q.set_defaults(func=cmd_table, mu=None)
+    add_settings_options(q)
+    q = sub.add_parser("predict", help="the continuum equation with the film flow's D_f, for film-flow runs",
+                       formatter_class=HelpFormatter)
+    q.add_argument("runs", nargs="+", help="post-processed film-flow run folders (post/bins.csv, band.csv)")
+    q.add_argument("--csv", required=True, help="output table (De, D_f, C, simulation, continuum, "
+                                                "continuum_film, ratio)")
+    q.add_argument("--reference", help="run folder whose band width gives every run's De (as `table`)")
+    q.add_argument("--c-from", help="take C from this run's fit to Q_b (post/summary.json; the M2, mu = 0 run)")
+    q.add_argument("--solver", help="liquid-continuum binary (default: $LIQUID_CONTINUUM, build*/, PATH)")
+    q.add_argument("--z-min-mm", type=float, default=0.625, help="continuum domain z > this [mm] (pipeline's)")
+    q.add_argument("--steps", type=int, default=400, help="time steps of each solve (pipeline's)")
+    q.add_argument("--work", help="folder for the solver's files (default: next to --csv, predict_work)")
+    q.set_defaults(func=cmd_predict, mu=None)
     add_settings_options(q)
     args = p.parse_args(argv)
     return args.func(args)

@@ -445,13 +445,18 @@ def rate(args):
     fig, axes = plt.subplots(1, 3 if sector else 2, figsize=(15.5 if sector else 10.5, 4.2),
                              constrained_layout=True)
     de_all = [p["De"] for p in film] + ([p["De"] for p in sector[1]] if sector else [])
-    lo, hi = min(de_all) / 3, max(de_all) * 3
     panels = ((axes[0], (("depletion", 100.0, "C3", "band depletion"),), "band depletion [%]"),
               (axes[1], (("liquid_ratio", 1.0, "C3", "bridge liquid"), ("bridge_ratio", 1.0, "C0", "bridge number")),
                "band / outside (per volume)"))
     if sector:
         panels += ((axes[2], (), "band depletion / the cell's M2 (mu = 0) depletion"),)
         draw_rate_relative(axes[2], (points, film), sector, args.sector_label)
+    for path, color, name, on in ((args.prediction, "C3", "linear cell", True),
+                                  (args.sector_prediction, "C1", args.sector_label, bool(sector))):
+        if path and on:
+            draw_rate_prediction(axes, read_csv(path), path, color, name)
+            de_all += list(read_csv(path)["De"])
+    lo, hi = min(de_all) / 3, max(de_all) * 3
     markers = "osD^v"
     drawn = {"De": [], "speed": [], "n": []}
     for q in RATE_QUANTITIES:
@@ -526,6 +531,18 @@ def draw_rate_sector(ax, sector, label):
                 yerr=np.where(np.isfinite(err), err, 0.0) if np.isfinite(err).any() else None,
                 fmt="s-", color="C1", ms=5, capsize=2, label="band depletion, %s" % label)
     draw_rate_limits(ax, points, "depletion", 100.0, "C1", label)
+
+
+def draw_rate_prediction(axes, t, path, color, name):
+    """deborah.py predict's table: the continuum with the film flow's D_f (C of M2, nothing
+    fitted) as crosses on a thin line, its depletion on the first panel and its ratio to the
+    same solve without D_f on the third (if drawn)."""
+    require_columns(t, ["De", "continuum_film", "ratio"], path)
+    order = np.argsort(t["De"])
+    label = "continuum + D_f (C of M2, no fit), %s" % name
+    axes[0].plot(t["De"][order], 100.0 * t["continuum_film"][order], "x--", color=color, lw=0.8, ms=6, label=label)
+    if len(axes) > 2:
+        axes[2].plot(t["De"][order], t["ratio"][order], "x--", color=color, lw=0.8, ms=6, label=label)
 
 
 def draw_rate_relative(ax, main, sector, label):
@@ -927,6 +944,9 @@ def build_parser():
     fr.add_argument("--sector-table", help="CSV of deborah.py table of a second cell (the circular sector), "
                     "drawn with its own limits and relative to its own M2")
     fr.add_argument("--sector-label", default="sector", help="legend name of --sector-table's cell")
+    fr.add_argument("--prediction", help="CSV of deborah.py predict for the --table's runs: the continuum with "
+                    "the film flow's D_f, drawn as crosses (its ratio to the solve without D_f on the third panel)")
+    fr.add_argument("--sector-prediction", help="the same for --sector-table's runs")
     fr.add_argument("--title", help="figure title")
     fr.add_argument("--csv", help="also write the drawn points (film-flow runs) as CSV")
 

@@ -322,6 +322,10 @@ run_rate() {  # disp
   "$PY" "$REPO_ROOT/post/deborah.py" de "$ref" --mu 1 --json "$OUT/reference.json" \
     --calc "$BUILD_DIR/liquid-bridge-calc" > /dev/null
   "$PY" "$REPO_ROOT/post/deborah.py" paper --json "$OUT/paper.json" | tee -a "$OUT/rate.txt"
+  # the continuum with the film flow's D_f at the reference's C (no fit): prediction.csv
+  "$PY" "$REPO_ROOT/post/deborah.py" predict "${dirs[@]}" --reference "$ref" --c-from "$ref" \
+    --calc "$BUILD_DIR/liquid-bridge-calc" --solver "$BUILD_DIR/liquid-continuum" --csv "$OUT/prediction.csv" \
+    | tee -a "$OUT/rate.txt"
   local marks
   mapfile -t marks < <("$PY" -c 'import json, sys
 p = json.load(open(sys.argv[1])); r = json.load(open(sys.argv[2]))
@@ -331,9 +335,13 @@ if r.get("De_c"): print("--de-c=%g" % r["De_c"])' "$OUT/paper.json" "$OUT/refere
   # RATE_SECTOR_TABLE: a rate-sector OUT's rate.csv, drawn with the linear sweep (its own limits,
   # and both cells' depletion over their own M2)
   local sector=()
-  if [ -n "${RATE_SECTOR_TABLE:-}" ]; then sector=(--sector-table "$RATE_SECTOR_TABLE"); fi
+  if [ -n "${RATE_SECTOR_TABLE:-}" ]; then
+    sector=(--sector-table "$RATE_SECTOR_TABLE")
+    local p; p="$(dirname "$RATE_SECTOR_TABLE")/prediction.csv"
+    if [ -f "$p" ]; then sector+=(--sector-prediction "$p"); fi
+  fi
   "$PY" "$REPO_ROOT/post/figures.py" rate --table "$OUT/rate.csv" "${marks[@]}" "${sector[@]}" \
-    --out "$OUT/rate.png" --csv "$OUT/rate_drawn.csv" | tee -a "$OUT/rate.txt"
+    --prediction "$OUT/prediction.csv" --out "$OUT/rate.png" --csv "$OUT/rate_drawn.csv" | tee -a "$OUT/rate.txt"
 }
 
 # C against P/E and its rigid-grain extrapolation (stiffness.txt, .csv, _fit.json, .png); the
@@ -460,7 +468,11 @@ print(" ".join(out))' "$ref/run.json"))
   for d in "${dirs[@]}"; do post_sector_dir "$d"; done
   "$PY" "$REPO_ROOT/post/deborah.py" table "${limits[@]}" "${dirs[@]}" --csv "$OUT/rate.csv" \
     --calc "$BUILD_DIR/liquid-bridge-calc" | tee "$OUT/rate.txt"
-  "$PY" "$REPO_ROOT/post/figures.py" rate --table "$OUT/rate.csv" --out "$OUT/rate.png" --csv "$OUT/rate_drawn.csv"
+  "$PY" "$REPO_ROOT/post/deborah.py" predict "${dirs[@]}" --c-from "$OUT/m2_mu0" \
+    --calc "$BUILD_DIR/liquid-bridge-calc" --solver "$BUILD_DIR/liquid-continuum" --csv "$OUT/prediction.csv" \
+    | tee -a "$OUT/rate.txt"
+  "$PY" "$REPO_ROOT/post/figures.py" rate --table "$OUT/rate.csv" --prediction "$OUT/prediction.csv" \
+    --out "$OUT/rate.png" --csv "$OUT/rate_drawn.csv"
 }
 
 # checks of the input that need no build, before it

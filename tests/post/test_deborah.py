@@ -372,6 +372,16 @@ def test_rate_figure_with_a_sector_table(tmp_path, stub):
     assert d["relative_depletion_err"][4] == pytest.approx(math.hypot(0.015 / 0.4, 0.125 * 0.1))
     # a point without scatter keeps only M2's share
     assert d["relative_depletion_err"][5] == pytest.approx(0.5 * 0.1)
+    # deborah.py predict's tables drawn on top; one without its columns is refused by name
+    pred = tmp_path / "prediction.csv"
+    write_csv(str(pred), {"De": np.array([0.06, 0.6]), "continuum_film": np.array([0.04, 0.18]),
+                          "ratio": np.array([0.1, 0.45])})
+    p = run_script("figures.py", "rate", "--table", csv, "--sector-table", sector, "--prediction", pred,
+                   "--sector-prediction", pred, "--out", out)
+    assert p.returncode == 0, p.stderr
+    write_csv(str(pred), {"De": np.array([0.06, 0.6]), "ratio": np.array([0.1, 0.45])})
+    bad = run_script("figures.py", "rate", "--table", csv, "--prediction", pred, "--out", out)
+    assert bad.returncode == 1 and "continuum_film" in bad.stderr
     cols["kind"] = [0, 2, 0, 0]
     write_csv(str(sector), {k: np.array(v, float) for k, v in cols.items()})
     bad = run_script("figures.py", "rate", "--table", csv, "--sector-table", sector, "--out", out)
@@ -393,3 +403,101 @@ def test_half_depletion_de_is_log_interpolated():
     # at (0.5 - 0.45) / 0.4 and (0.5 - 0.35) / 0.4 of the decade
     assert half == pytest.approx(10 ** 0.25)
     assert low == pytest.approx(10 ** 0.125) and high == pytest.approx(10 ** 0.375)
+
+
+def write_cosine_bins(d, g, q_mean=2e-11, amp=0.3, wavelength=0.025, centre=0.025, dt=1e-5, steps=(0, 20000)):
+    """post/bins.csv of a run: Q_b = q_mean (1 + amp cos(k (x - centre))) on 20 x 4 bins
+    (x 0-50 mm, z 3-7 mm), a uniform rate g, two windows (initial, final) STEPS apart;
+    post/band.csv with the band at CENTRE and the edges 2 W = half a wavelength away (on the
+    troughs); post/summary.json with dt and no snapshot at rest."""
+    x = (np.arange(20) + 0.5) * 2.5e-3
+    z = 3e-3 + (np.arange(4) + 0.5) * 1e-3
+    X, Z = np.meshgrid(x, z, indexing="ij")
+    q0 = q_mean * (1 + amp * np.cos(2 * math.pi / wavelength * (X - centre)))
+    cols = {k: [] for k in ("window", "step_from", "step_to", "step_mean", "n_snapshots", "x_lo", "x_hi", "x",
+                            "z_lo", "z_hi", "z", "n_grains", "bridge_volume_mean", "gamma_dot")}
+    for w, step in enumerate(steps):
+        for key, v in (("window", w), ("step_from", step), ("step_to", step), ("step_mean", step),
+                       ("n_snapshots", 1), ("n_grains", 10), ("gamma_dot", g)):
+            cols[key].append(np.full(X.size, v, float))
+        for key, v in (("x_lo", X - 1.25e-3), ("x_hi", X + 1.25e-3), ("x", X), ("z_lo", Z - 5e-4),
+                       ("z_hi", Z + 5e-4), ("z", Z), ("bridge_volume_mean", q0)):
+            cols[key].append(v.ravel())
+    write_csv(os.path.join(d, "post", "bins.csv"), {k: np.concatenate(v) for k, v in cols.items()})
+    n = len(z)
+    write_csv(os.path.join(d, "post", "band.csv"),
+              {"window": np.ones(n), "z": z, "a_c": np.full(n, centre), "a_c_err": np.zeros(n),
+               "width": np.full(n, wavelength / 4), "width_err": np.zeros(n), "u_low": np.zeros(n),
+               "u_high": np.zeros(n), "amplitude": np.zeros(n), "rms": np.zeros(n), "n_points": np.full(n, 10),
+               "ok": np.ones(n)})
+    path = os.path.join(d, "post", "summary.json")
+    with open(path) as fh:
+        summary = json.load(fh)
+    summary.update({"dt": dt, "first_snapshot_at_rest": False, "geometry": "linear"})
+    summary["depletion"].update({"z_min": 0.003, "edge_factor": 2.0})
+    with open(path, "w") as fh:
+        json.dump(summary, fh)
+    return x, q0[:, 0]
+
+
+def cosine_depletion(x, q, centre, half_wavelength):
+    """1 - Q(centre) / mean Q(centre +- half a wavelength), Q interpolated linearly in x."""
+    return 1 - np.interp(centre, x, q) / (0.5 * (np.interp(centre - half_wavelength, x, q)
+                                                 + np.interp(centre + half_wavelength, x, q)))
+
+
+def test_film_diffusivity_by_hand():
+    # z = 6, R = 0.9 mm, tau_eq = 0.01 s: 5 x 0.81e-6 / (18 x 0.01)
+    assert deborah.film_diffusivity(6.0, 0.9e-3, 0.01) == pytest.approx(2.25e-5, rel=1e-12)
+    assert deborah.film_diffusivity(6.0, 0.9e-3, math.inf) == 0.0
+
+
+def test_predict_decays_a_cosine_at_c_rate_plus_d_f(tmp_path, stub, solver_binary):
+    """predict on a run whose Q_b is a cosine at a uniform rate g: the mode decays at the
+    discrete rate of (C g + D_f) (2 / h^2)(1 - cos k h) over the windows' time (Crank-Nicolson
+    with a backward-Euler start, 400 steps); without D_f at C g alone. The run's D_f is
+    (z - 1) R^2 / (3 z tau_eq) from its own network (`de`)."""
+    d = make_run(str(tmp_path / "film"), mu=2e-14)
+    x, _ = write_cosine_bins(d, g=5.0, steps=(0, 2000000))
+    res = tmp_path / "de.json"
+    assert run_script("deborah.py", "de", d, "--calc", stub, "--no-stability", "--json", res).returncode == 0
+    with open(res) as fh:
+        de = json.load(fh)
+    z = de["network"]["bridges_per_grain"]
+    d_f = (z - 1) * de["radius"] ** 2 / (3 * z * de["tau_eq"])
+    c, g, h, k = 0.1e-6, 5.0, 2.5e-3, 2 * math.pi / 0.025
+    csv = tmp_path / "prediction.csv"
+    p = run_script("deborah.py", "predict", d, "--c-mm2", "0.1", "--calc", stub, "--solver", solver_binary,
+                   "--csv", csv)
+    assert p.returncode == 0, p.stderr
+    t = read_csv(str(csv))
+    assert t["D_f"][0] == pytest.approx(d_f, rel=1e-9) and t["C"][0] == pytest.approx(c)
+    assert t["De"][0] == pytest.approx(de["De"], rel=1e-9)
+    T, steps = 2000000 * 1e-5, 400  # (C g + D_f) k^2 T = 1.7 at this run's D_f = 8.5e-7 m^2/s
+    for column, diffusivity in (("continuum", c * g), ("continuum_film", c * g + d_f)):
+        lam = diffusivity * 2 / h ** 2 * (1 - math.cos(k * h))
+        f = lam * T / steps
+        factor = (1 / (1 + f / 2)) ** 2 * ((1 - f / 2) / (1 + f / 2)) ** (steps - 1)
+        expected = cosine_depletion(x, 2e-11 * (1 + 0.3 * factor * np.cos(k * (x - 0.025))), 0.025, 0.0125)
+        assert t[column][0] == pytest.approx(expected, rel=1e-6), column
+    # the test is not trivial: the mode decays, and the film flow removes most of what the
+    # shear alone leaves (the band starts richer than its edges: depletion < 0)
+    assert -0.5 < t["continuum"][0] < -0.1 and abs(t["continuum_film"][0]) < 0.5 * abs(t["continuum"][0])
+    assert t["ratio"][0] == pytest.approx(t["continuum_film"][0] / t["continuum"][0])
+    bad = run_script("deborah.py", "predict", d, "--calc", stub, "--solver", solver_binary, "--csv", csv)
+    assert bad.returncode == 1 and "--c-mm2" in bad.stderr
+    # --c-from: the M2 run's fit to Q_b; one at the edge of its search range is refused
+    ref = make_run(str(tmp_path / "m2"), mu=0.0)
+    for c_mm2, edge in ((0.1, False), (1e-4, True)):
+        with open(os.path.join(ref, "post", "summary.json")) as fh:
+            summary = json.load(fh)
+        summary["continuum_by_quantity"] = {"bridge_volume_mean": {"C_mm2": c_mm2, "fit_at_range_edge": edge}}
+        with open(os.path.join(ref, "post", "summary.json"), "w") as fh:
+            json.dump(summary, fh)
+        p = run_script("deborah.py", "predict", d, "--c-from", ref, "--calc", stub, "--solver", solver_binary,
+                       "--csv", tmp_path / "from.csv")
+        if edge:
+            assert p.returncode == 1 and "edge of the search range" in p.stderr
+        else:
+            assert p.returncode == 0, p.stderr
+            assert read_csv(str(tmp_path / "from.csv"))["continuum_film"][0] == t["continuum_film"][0]
