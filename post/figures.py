@@ -450,8 +450,8 @@ def rate(args):
                "band / outside (per volume)"))
     if sector:
         panels += ((axes[2], (), "band depletion / the cell's M2 (mu = 0) depletion"),)
-        draw_rate_relative(axes[2], (points, film), sector, args.sector_label)
-    for path, color, name, on in ((args.prediction, "C3", "linear cell", True),
+        draw_rate_relative(axes[2], (points, film), args.label, sector, args.sector_label)
+    for path, color, name, on in ((args.prediction, "C3", args.label, True),
                                   (args.sector_prediction, "C1", args.sector_label, bool(sector))):
         if path and on:
             draw_rate_prediction(axes, read_csv(path), path, color, name)
@@ -476,7 +476,7 @@ def rate(args):
                             fmt=markers[k % len(markers)] + ("-" if k == 0 else ""), color=color, ms=5, capsize=2,
                             mfc=color if k == 0 else "white",
                             label=("%s, V = %g m/s" % (what, v) if len(speeds) > 1 else what)
-                            + (", linear cell" if sector and ax is axes[0] else ""))
+                            + (", " + args.label if sector and ax is axes[0] else ""))
             draw_rate_limits(ax, points, q, f, color, what)
         if sector and ax is axes[0]:
             draw_rate_sector(ax, sector, args.sector_label)
@@ -505,7 +505,7 @@ def rate(args):
     fig.savefig(args.out, dpi=args.dpi)
     plt.close(fig)
     if rate_limit(points, "m2", "depletion")[0] > 0:
-        cells = (("linear cell", (points, film)),) + (((args.sector_label, sector),) if sector else ())
+        cells = ((args.label, (points, film)),) + (((args.sector_label, sector),) if sector else ())
         for name, (pts, flm) in cells:
             half, low, high = half_depletion_de(pts, flm)
             print("%s: depletion at half its M2 (mu = 0) value at De = %.3g (%.3g .. %.3g from the error bars; "
@@ -545,9 +545,9 @@ def draw_rate_prediction(axes, t, path, color, name):
         axes[2].plot(t["De"][order], t["ratio"][order], "x--", color=color, lw=0.8, ms=6, label=label)
 
 
-def draw_rate_relative(ax, main, sector, label):
+def draw_rate_relative(ax, main, main_label, sector, label):
     """Each cell's depletion over its own M2 depletion: 1 is M2's, about 0 M1's."""
-    for (points, film), color, marker, name in ((main, "C3", "o", "linear cell"), (sector, "C1", "s", label)):
+    for (points, film), color, marker, name in ((main, "C3", "o", main_label), (sector, "C1", "s", label)):
         rel, err = relative_depletion(points, film)
         de, speed = np.array([p["De"] for p in film]), np.array([p["speed"] for p in film])
         # the cell's most common speed joined by a line; runs at another speed (the speed
@@ -943,6 +943,7 @@ def build_parser():
     fr.add_argument("--de-c", type=float, help="mark the continuum crossover De_c (deborah.py de)")
     fr.add_argument("--sector-table", help="CSV of deborah.py table of a second cell (the circular sector), "
                     "drawn with its own limits and relative to its own M2")
+    fr.add_argument("--label", default="linear cell", help="name of --table's cell (legends, De_half)")
     fr.add_argument("--sector-label", default="sector", help="legend name of --sector-table's cell")
     fr.add_argument("--prediction", help="CSV of deborah.py predict for the --table's runs: the continuum with "
                     "the film flow's D_f, drawn as crosses (its ratio to the solve without D_f on the third panel)")

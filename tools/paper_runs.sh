@@ -471,7 +471,7 @@ print(" ".join(out))' "$ref/run.json"))
   "$PY" "$REPO_ROOT/post/deborah.py" predict "${dirs[@]}" --c-from "$OUT/m2_mu0" \
     --calc "$BUILD_DIR/liquid-bridge-calc" --solver "$BUILD_DIR/liquid-continuum" --csv "$OUT/prediction.csv" \
     | tee -a "$OUT/rate.txt"
-  "$PY" "$REPO_ROOT/post/figures.py" rate --table "$OUT/rate.csv" --prediction "$OUT/prediction.csv" \
+  "$PY" "$REPO_ROOT/post/figures.py" rate --table "$OUT/rate.csv" --prediction "$OUT/prediction.csv" --label sector \
     --out "$OUT/rate.png" --csv "$OUT/rate_drawn.csv"
 }
 
