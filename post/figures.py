@@ -454,8 +454,9 @@ def rate(args):
     for path, color, name, on in ((args.prediction, "C3", args.label, True),
                                   (args.sector_prediction, "C1", args.sector_label, bool(sector))):
         if path and on:
-            draw_rate_prediction(axes, read_csv(path), path, color, name)
-            de_all += list(read_csv(path)["De"])
+            pred = read_csv(path)
+            draw_rate_prediction(axes, pred, path, color, name)
+            de_all += list(pred["De"])
     lo, hi = min(de_all) / 3, max(de_all) * 3
     markers = "osD^v"
     drawn = {"De": [], "speed": [], "n": []}
