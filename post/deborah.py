@@ -19,8 +19,8 @@
       the continuum equation with the film flow's diffusivity D_f added,
       dQ/dt = Laplacian((C |gamma_dot| + D_f) Q) (doc/physics.md section 3), solved for each
       film-flow run from its own initial state and rate (its post/bins.csv) at the C of the
-      M2 (mu = 0) run and D_f from the run's own tau_eq: its band depletion per window, with
-      no parameter fitted to the run; also the same solve without D_f (what M2's equation
+      M2 (mu = 0) run and D_f from the run's own tau_eq: its band depletion at the last
+      window, with no parameter fitted to the run; also the same solve without D_f (what M2's equation
       gives for that run), so that their ratio can be set against the runs' depletion over
       M2's.
 
@@ -476,15 +476,20 @@ def window_ratios(run_dir, summary):
 KINDS = {"film": 0, "m2": 1, "m1": 2}
 
 
-def cmd_table(args):
-    args.no_stability = True  # De only; the stability of each run is `de`'s business
+def use_reference_band(args):
+    """--reference: one band width W for every run's De (with capillary_force off the grains
+    move alike whatever mu), unless --band-width-mm gives it."""
     if args.reference and args.band_width_mm is None:
-        # one band for every run: with capillary_force off the grains move alike whatever mu
         w, _ = band_width_of_run(args.reference, read_run_settings(args.reference))
         if w is None:
             raise PostError("%s: no post/band.csv (post-process the reference run first)" % args.reference)
         args.band_width_mm = w * 1e3
         print("band width W = %.4g mm from the reference %s, for every run" % (args.band_width_mm, args.reference))
+
+
+def cmd_table(args):
+    args.no_stability = True  # De only; the stability of each run is `de`'s business
+    use_reference_band(args)
     cols = {k: [] for k in ("kind", "mu", "speed", "De", "tau_eq", "depletion", "depletion_err", "liquid_ratio",
                             "liquid_ratio_err", "bridge_ratio", "bridge_ratio_err")}
     names = []
@@ -607,9 +612,7 @@ def cmd_predict(args):
         raise PostError("predict needs --c-mm2 > 0 or --c-from RUN: the C of the M2 (mu = 0) run's fit to Q_b")
     c = args.c_mm2 * 1e-6
     print("C = %.4g mm^2 (%s)" % (args.c_mm2, args.c_source))
-    if args.reference and args.band_width_mm is None:  # De as in `table`
-        w, _ = band_width_of_run(args.reference, read_run_settings(args.reference))
-        args.band_width_mm = w * 1e3 if w is not None else None
+    use_reference_band(args)  # De as in `table`
     args.work = args.work or os.path.join(os.path.dirname(os.path.abspath(args.csv)), "predict_work")
     rows = []
     for d in args.runs:
@@ -618,10 +621,12 @@ def cmd_predict(args):
         print("%-24s De = %-8.3g D_f = %-9.3g mm^2/s (C |gamma_dot| = %.3g mm^2/s at the centre): band depletion "
               "%5.1f %% simulated, continuum %5.1f %% without D_f, %5.1f %% with it (ratio %.3f)"
               % (r["run"][:24], r["De"], r["D_f"] * 1e6, c * r["rate"] * 1e6, 100 * r["simulation"],
-                 100 * r["continuum"], 100 * r["continuum_film"], r["continuum_film"] / r["continuum"]))
+                 100 * r["continuum"], 100 * r["continuum_film"],
+                 r["continuum_film"] / r["continuum"] if r["continuum"] else math.nan))
     cols = {k: np.array([r[k] for r in rows], float) for k in ("De", "D_f", "simulation", "continuum",
                                                                 "continuum_film")}
-    cols["ratio"] = cols["continuum_film"] / cols["continuum"]
+    with np.errstate(divide="ignore", invalid="ignore"):  # (no depletion without D_f: no ratio)
+        cols["ratio"] = cols["continuum_film"] / cols["continuum"]
     cols["C"] = np.full(len(rows), c)
     write_csv(args.csv, cols, ("De", "D_f", "C", "simulation", "continuum", "continuum_film", "ratio"))
     print("prediction (C = %.4g mm^2) -> %s" % (args.c_mm2, args.csv))

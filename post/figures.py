@@ -440,6 +440,8 @@ def rate(args):
     """Band depletion and band/outside ratios vs De, with the two limits as lines."""
     points, film = rate_table_points(args.table)
     sector = rate_table_points(args.sector_table) if args.sector_table else None
+    if args.sector_prediction and not sector:
+        raise PostError("--sector-prediction needs --sector-table (the sector's deborah.py table)")
     speeds = sorted({p["speed"] for p in film}, key=lambda v: -sum(q["speed"] == v for q in film))
     plt = _pyplot()
     fig, axes = plt.subplots(1, 3 if sector else 2, figsize=(15.5 if sector else 10.5, 4.2),
@@ -451,9 +453,8 @@ def rate(args):
     if sector:
         panels += ((axes[2], (), "band depletion / the cell's M2 (mu = 0) depletion"),)
         draw_rate_relative(axes[2], (points, film), args.label, sector, args.sector_label)
-    for path, color, name, on in ((args.prediction, "C3", args.label, True),
-                                  (args.sector_prediction, "C1", args.sector_label, bool(sector))):
-        if path and on:
+    for path, color, name in ((args.prediction, "C3", args.label), (args.sector_prediction, "C1", args.sector_label)):
+        if path:
             pred = read_csv(path)
             draw_rate_prediction(axes, pred, path, color, name)
             de_all += list(pred["De"])
@@ -516,7 +517,7 @@ def rate(args):
             drawn["cell"] = [0] * len(film) + [1] * len(sector[1])
             for key in ("De", "speed", "n") + tuple(q + e for q in RATE_QUANTITIES for e in ("", "_err")):
                 drawn[key] += [p[key] for p in sector[1]]
-            for k, (pts, flm) in enumerate(((points, film), sector)):
+            for pts, flm in ((points, film), sector):
                 rel, err = relative_depletion(pts, flm)
                 drawn.setdefault("relative_depletion", []).extend(rel)
                 drawn.setdefault("relative_depletion_err", []).extend(err)

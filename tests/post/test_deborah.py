@@ -382,6 +382,8 @@ def test_rate_figure_with_a_sector_table(tmp_path, stub):
     write_csv(str(pred), {"De": np.array([0.06, 0.6]), "ratio": np.array([0.1, 0.45])})
     bad = run_script("figures.py", "rate", "--table", csv, "--prediction", pred, "--out", out)
     assert bad.returncode == 1 and "continuum_film" in bad.stderr
+    bad = run_script("figures.py", "rate", "--table", csv, "--sector-prediction", pred, "--out", out)
+    assert bad.returncode == 1 and "--sector-table" in bad.stderr
     cols["kind"] = [0, 2, 0, 0]
     write_csv(str(sector), {k: np.array(v, float) for k, v in cols.items()})
     bad = run_script("figures.py", "rate", "--table", csv, "--sector-table", sector, "--out", out)
