@@ -92,8 +92,9 @@ class CohesionModel<COHESION_LIQUID_BRIDGE> : public CohesionModelBase {
     const double volume = *volume_slot;
     if (volume <= 0.0) return;
     if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_COHESION_MODEL;
-    const double F = contact_.force(sidata.itype, sidata.jtype, sidata.radi, sidata.radj,
-                                    volume, 0.0);
+    const double F = step_contacts_.contact_forces.contact_force(volume, [&] {
+      return contact_.force(sidata.itype, sidata.jtype, sidata.radi, sidata.radj, volume, 0.0);
+    });
     apply_attraction(F, sidata.en, i_forces, j_forces);
   }
 

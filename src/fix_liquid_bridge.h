@@ -82,6 +82,9 @@ class FixLiquidBridge : public Fix {
   /// Called by the cohesion model at pair init (before this fix's init).
   void connect(const liquid::LiquidBridgeContact* contact, int volume_offset,
                liquid::StepContacts* pair_contacts);
+  /// The cohesion model's contact list and force cache (nullptr before it
+  /// connects), for the package's pair loop (granular_pair_liquid.h).
+  liquid::StepContacts* pair_contacts() { return access_.pair_contacts(); }
   /// The neighbor contact_distance_factor that keeps every bridge up to
   /// max_bridge_volume in reach of the pair loop.
   double required_contact_distance_factor();

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -47,7 +48,39 @@
 #include "settings.h"
 #include "update.h"
 
+#include "fix_liquid_bridge.h"
+#include "step_contacts.h"
+
 namespace liquid {
+
+/// The pairs of a neighbour list that the pair loop visits until the next
+/// rebuild (their slots jj in each grain's list), listed by the first pass
+/// after the rebuild; the rest are dormant (LiquidGranularPair).
+class LiquidActivePairs {
+ public:
+  bool valid_for(const LAMMPS_NS::NeighList* list, LAMMPS_NS::bigint build) const {
+    return list == list_ && build == build_ && list->inum + 1 == static_cast<int>(first_.size());
+  }
+  void begin(const LAMMPS_NS::NeighList* list, LAMMPS_NS::bigint build) {
+    list_ = list;
+    build_ = build;
+    first_.assign(1, 0);
+    slots_.clear();
+  }
+  void add(int jj) { slots_.push_back(jj); }
+  void end_atom() { first_.push_back(static_cast<int>(slots_.size())); }
+  void invalidate() { list_ = nullptr; }
+  long size() const { return static_cast<long>(slots_.size()); }
+  long first(int ii) const { return first_[ii]; }
+  const int* slots(int ii) const { return slots_.data() + first_[ii]; }
+  int count(int ii) const { return first_[ii + 1] - first_[ii]; }
+
+ private:
+  const LAMMPS_NS::NeighList* list_ = nullptr;
+  LAMMPS_NS::bigint build_ = -1;
+  std::vector<int> first_;  // per ii: where its slots start
+  std::vector<int> slots_;
+};
 
 template <typename Model>
 class LiquidGranularPair : private LAMMPS_NS::Pointers,
@@ -55,6 +88,12 @@ class LiquidGranularPair : private LAMMPS_NS::Pointers,
  public:
   LiquidGranularPair(LAMMPS_NS::LAMMPS* lmp, LAMMPS_NS::PairGran* parent, int64_t hash)
       : Pointers(lmp), cmodel_(lmp, parent, false, hash) {}
+  ~LiquidGranularPair() override {
+    if (report_stats_ && screen)  // LIQUID_PAIR_LOOP_STATS: for tests and benchmarks
+      fprintf(screen, "liquid pair loop: %lld passes (%lld listing), %lld pairs of the lists, "
+                      "%lld visited\n", stats_.passes, stats_.listing_passes,
+              stats_.list_pairs, stats_.visited);
+  }
 
   int64_t hashcode() override { return cmodel_.hashcode(); }
   bool contact_match(const std::string mtype, const std::string model) override {
@@ -115,6 +154,37 @@ class LiquidGranularPair : private LAMMPS_NS::Pointers,
   void add_forces(LAMMPS_NS::PairGran* pg, int i, int j, int nlocal, bool newton_pair,
                   int addflag);
 
+  // A closed, dry pair whose gap exceeds the skin cannot touch before the
+  // next rebuild when LIGGGHTS checks the displacements at every step
+  // (neigh_modify every 1 delay 0 check yes: every grain stays within half
+  // a skin of where the list was built, radius growth included, at every
+  // force evaluation; Neighbor::check_distance). Nothing else changes its
+  // history (the fix writes volumes only at bridged or touching pairs), so
+  // until the next rebuild such a dormant pair need not be visited at all:
+  // its surfacesClose would leave it as it is.
+  bool dormant_pairs_stay_dormant() const {
+    return neighbor->every == 1 && neighbor->delay == 0 && neighbor->dist_check == 1 &&
+           !neighbor->build_once;
+  }
+  // The gap beyond which a closed dry pair is dormant: the skin, with a
+  // margin far above the positions' round-off.
+  double dormant_gap() const { return 1.0001 * neighbor->skin; }
+
+  // The force cache of fix liquid/bridge's contacts (none before the
+  // cohesion model connects them).
+  ContactForceCache* contact_force_cache() {
+    auto* fix = static_cast<FixLiquidBridge*>(modify->find_fix_style("liquid/bridge", 0));
+    StepContacts* contacts = fix ? fix->pair_contacts() : nullptr;
+    return contacts ? &contacts->contact_forces : nullptr;
+  }
+
+  LiquidActivePairs active_;
+  long last_listed_ = 0;
+  struct Stats {
+    long long passes = 0, listing_passes = 0, list_pairs = 0, visited = 0;
+  } stats_;
+  bool report_stats_ = getenv("LIQUID_PAIR_LOOP_STATS") != nullptr;
+
   LIGGGHTS::ContactModels::ContactModel<Model> cmodel_;
   SurfacesIntersectData sidata_;
   ForceData i_forces_, j_forces_;
@@ -155,6 +225,32 @@ void LiquidGranularPair<Model>::compute_force(LAMMPS_NS::PairGran* pg, int eflag
     if (fix->has_inserted()) inserting_.push_back(fix);
   }
   const bool fast_path = !multicontact && inserting_.empty() && !atom->shapetype_flag;
+  // The first pass after a rebuild visits every pair and lists the pairs
+  // that are not dormant; the later passes until the next rebuild visit
+  // only those.
+  const bool skip_dormant = fast_path && first_flags && dormant_pairs_stay_dormant();
+  const bool use_active = skip_dormant && active_.valid_for(list, neighbor->ncalls);
+  const bool list_active = skip_dormant && !use_active;
+  if (list_active) active_.begin(list, neighbor->ncalls);
+  else if (!skip_dormant) active_.invalidate();
+  const double dormant_gap = this->dormant_gap();
+  // The pairs visited until the next rebuild are numbered for the cache of
+  // touching bridges' forces (step_contacts.h): the slot of a listed pair
+  // is its place among the listed ones.
+  ContactForceCache* const force_cache = contact_force_cache();
+  const bool number_pairs = skip_dormant && force_cache && !atom->radvary_flag;
+  if (force_cache) {
+    force_cache->set_slot(-1);
+    if (number_pairs && list_active) force_cache->begin_generation(last_listed_ + last_listed_ / 4);
+  }
+  if (report_stats_) {
+    ++stats_.passes;
+    if (list_active) ++stats_.listing_passes;
+    for (int ii = 0; ii < list->inum; ++ii) {
+      stats_.list_pairs += list->numneigh[list->ilist[ii]];
+      stats_.visited += use_active ? active_.count(ii) : list->numneigh[list->ilist[ii]];
+    }
+  }
 
   SurfacesIntersectData& sidata = sidata_;
   std::memset(static_cast<void*>(&sidata), 0, sizeof sidata);
@@ -172,19 +268,31 @@ void LiquidGranularPair<Model>::compute_force(LAMMPS_NS::PairGran* pg, int eflag
     int* const flags_i = first_flags ? first_flags[i] : nullptr;
     double* const history_i = first_history ? first_history[i] : nullptr;
     const int* const jlist = list->firstneigh[i];
-    const int jnum = list->numneigh[i];
+    const int* const slots = use_active ? active_.slots(ii) : nullptr;
+    const int npairs = use_active ? active_.count(ii) : list->numneigh[i];
     sidata.i = i;
     sidata.radi = radius[i];
-    for (int jj = 0; jj < jnum; ++jj) {
+    for (int k = 0; k < npairs; ++k) {
+      const int jj = slots ? slots[k] : k;
       const int j = jlist[jj] & NEIGHMASK;
       const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
       const double rsq = dx * dx + dy * dy + dz * dz;
       double radi = radius[i], radj = radius[j];
       int* const flags = flags_i ? &flags_i[jj] : nullptr;
       double* const history = history_i ? &history_i[dnum * jj] : nullptr;
+      if (number_pairs) force_cache->set_slot(use_active ? active_.first(ii) + k : active_.size());
+      // (after the pair's visit) lists it for the next passes unless dormant
+      auto list_unless_dormant = [&]() {
+        if (!list_active) return;
+        const double far = radi + radj + dormant_gap;
+        if (*flags != closed_and_dry() || rsq <= far * far) active_.add(jj);
+      };
       if (fast_path && flags && *flags == closed_and_dry()) {
         const double radsum = radi + radj;
-        if (rsq >= radsum * radsum) continue;
+        if (rsq >= radsum * radsum) {
+          list_unless_dormant();
+          continue;
+        }
         *flags &= ~kClosedDry;  // touching again
       }
       if (multicontact) {  // the surfaces' own radii per contact
@@ -249,8 +357,12 @@ void LiquidGranularPair<Model>::compute_force(LAMMPS_NS::PairGran* pg, int eflag
         sidata.has_force_update = false;
       }
       if (sidata.has_force_update) add_forces(pg, i, j, nlocal, newton_pair, addflag);
+      list_unless_dormant();
     }
+    if (list_active) active_.end_atom();
   }
+  if (list_active) last_listed_ = active_.size();
+  if (force_cache) force_cache->set_slot(-1);
   cmodel_.endPass(sidata, i_forces_, j_forces_);
   if (pg->cpl() && addflag) pg->cpl_pair_finalize();
   if (pg->storeContactForces()) pg->fix_contact_forces()->do_forward_comm();

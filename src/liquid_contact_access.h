@@ -47,6 +47,8 @@ class ContactAccess {
   /// (LIQUID_FIX_CHECK_CONTACTS); returns false if they differ.
   bool collect(long long step, bool pair_list_usable, bool check);
   std::vector<Contact>& contacts() { return contacts_->list; }
+  /// The cohesion model's list (nullptr before it connects).
+  StepContacts* pair_contacts() { return contacts_ == &own_contacts_ ? nullptr : contacts_; }
   long pair_list_steps = 0, own_pass_steps = 0;  // where the lists came from
 
   // --- the per-grain copy of the contact history ---

@@ -5,6 +5,7 @@
 #ifndef LIQUID_STEP_CONTACTS_H
 #define LIQUID_STEP_CONTACTS_H
 
+#include <cstddef>
 #include <vector>
 
 #include "capillary/contact_network.h"
@@ -17,11 +18,56 @@ namespace liquid {
 /// source gives the same bits.
 using StepContact = capillary::Contact;
 
+/// The capillary force of touching bridges, kept between steps (issue 25):
+/// at contact it depends only on the volume, the radii and the materials,
+/// and a bridge's volume changes only when liquid moves, so most touching
+/// bridges would recompute the same value at every step. The package's
+/// pair loop numbers the pairs it visits until the next neighbour-list
+/// rebuild (`slot`, the same pair for the same number) and starts a new
+/// generation at every rebuild; an entry holds the force for the volume
+/// it was computed at. Radii and types are the same for a slot within a
+/// generation (LIGGGHTS changes them only between runs, which rebuild the
+/// lists), except with a varying radius (atom->radvary_flag), where the
+/// loop does not number the pairs. The value is the one the law returns,
+/// bit for bit.
+class ContactForceCache {
+ public:
+  /// A new numbering of up to `slots` pairs: no entry is valid.
+  void begin_generation(size_t slots) {
+    entries_.assign(slots, Entry{});
+    slot_ = -1;
+  }
+  /// The pair the loop is about to visit (-1: not numbered, no cache).
+  void set_slot(long slot) { slot_ = slot < static_cast<long>(entries_.size()) ? slot : -1; }
+  /// The contact force of the current pair's bridge of `volume`: the kept
+  /// value, or compute() kept for the next steps.
+  template <typename Compute>
+  double contact_force(double volume, Compute compute) {
+    if (slot_ < 0) return compute();
+    Entry& e = entries_[static_cast<size_t>(slot_)];
+    if (e.volume != volume) {
+      e.force = compute();
+      e.volume = volume;
+    }
+    return e.force;
+  }
+  size_t memory_bytes() const { return entries_.capacity() * sizeof(Entry); }
+
+ private:
+  struct Entry {
+    double volume = -1.0;  // (no bridge has a negative volume)
+    double force = 0.0;
+  };
+  std::vector<Entry> entries_;
+  long slot_ = -1;
+};
+
 /// The step's contact list and where it came from. The cohesion model owns
 /// it (it lives as long as the pair style); the fix points at it.
 class StepContacts {
  public:
   std::vector<StepContact> list;  // reused storage
+  ContactForceCache contact_forces;  // numbered by the package's pair loop
 
   /// The fix's group: only pairs of two of its grains are kept.
   void set_group(int groupbit) {

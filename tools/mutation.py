@@ -68,6 +68,9 @@ CA = "src/liquid_contact_access.cpp"
 EX = "src/liquid_exchange.cpp"
 WP = "src/fix_wedge_periodic.cpp"
 FX = "src/fix_liquid_bridge.cpp"
+PL = "src/granular_pair_liquid.h"
+SC = "src/step_contacts.h"
+PAIR_LOOP = ("pytest", "test_pair_loop.py", "bit_for_bit and hertz_history and 1")
 
 # (name, file, old, new, tests): what it breaks is in the name.
 MUTATIONS = [
@@ -171,6 +174,13 @@ MUTATIONS = [
     ("exchange_images_not_forwarded", EX,
      "  if (images_) images_->forward_images(fix_, vector_offsets);\n", "",
      [WEDGE_FACE]),
+    # --- the package's pair loop (issue 25)
+    ("pair_loop_dormant_without_margin", PL,
+     "return 1.0001 * neighbor->skin;", "return 0.0 * neighbor->skin;",
+     [PAIR_LOOP]),
+    ("contact_force_cache_ignores_volume", SC,
+     "    if (e.volume != volume) {", "    if (e.volume < 0.0) {",
+     [PAIR_LOOP]),
     # --- fix wedge/periodic
     ("wedge_wall_histories_kept", WP,
      "    drop_wall_histories(i);\n", "",

@@ -5,6 +5,7 @@ pressure, force) must be the same bit for bit, for each contact-model
 combination the loop serves, with ruptures, formations and neighbour-list
 rebuilds, on 1 and 2 ranks."""
 import os
+import re
 
 import pytest
 
@@ -37,6 +38,18 @@ def run_with(loop, nprocs, workdir, **variables):
     return run
 
 
+def loop_stats(run):
+    """The loop's counters (LIQUID_PAIR_LOOP_STATS): passes, listing passes,
+    pairs in the lists, pairs visited, summed over the ranks."""
+    totals = [0, 0, 0, 0]
+    for line in run.output.splitlines():
+        m = re.match(r"liquid pair loop: (\d+) passes \((\d+) listing\), (\d+) pairs of the "
+                     r"lists, (\d+) visited", line.strip())
+        if m:
+            totals = [t + int(v) for t, v in zip(totals, m.groups())]
+    return totals
+
+
 def physics_rows(run):
     # every thermo column (the deck prints no timings)
     return [tuple(sorted(row.items())) for row in run.thermo]
@@ -57,3 +70,19 @@ def test_own_loop_is_liggghts_loop_bit_for_bit(name, nprocs, tmp_path):
          for step, rows in read_local_dump(tmp_path / "liggghts" / "bridges.dump")]
     assert a == b
     assert len(a[-1][1]) > 100
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_own_loop_visits_only_pairs_that_can_act(nprocs, tmp_path, monkeypatch):
+    """The first pass after a rebuild lists the pairs that can touch or hold
+    a bridge before the next one; the others (closed, dry, farther apart
+    than the skin) are not visited again. The results are those of
+    LIGGGHTS' loop (the test above); here: the saving happens."""
+    monkeypatch.setenv("LIQUID_PAIR_LOOP_STATS", "1")
+    run = run_with(None, nprocs, tmp_path / "ours")
+    passes, listing, list_pairs, visited = loop_stats(run)
+    builds = [int(m) for m in re.findall(r"Neighbor list builds = (\d+)", run.output)]
+    assert passes >= SHEAR["nsteps"] * nprocs
+    assert 0 < listing < passes / 20, "one listing pass per rebuild"
+    assert listing <= (sum(builds) + len(builds)) * nprocs, (listing, builds)
+    assert visited < 0.8 * list_pairs, (visited, list_pairs)
