@@ -565,8 +565,19 @@ capillary::Grains FixLiquidBridge::grains() {
   return g;
 }
 
+// The reach was sized (required_contact_distance_factor) for bridges up to
+// max_bridge_volume between the smallest grains at the largest contact
+// angle: within those bounds the stages need not compute s_c to know a
+// bridge is in reach.
 capillary::Reach FixLiquidBridge::reach() const {
-  return {neighbor->contactDistanceFactor - 1.0, neighbor->skin};
+  capillary::Reach r;
+  r.factor = neighbor->contactDistanceFactor - 1.0;
+  r.skin = neighbor->skin;
+  if (covered_gap_factor_ > 0.0 && r.factor >= covered_gap_factor_ * (1.0 - 1e-12) && rmin_ > 0.0) {
+    r.sized_volume = settings_.max_bridge_volume;
+    r.sized_radius = rmin_;
+  }
+  return r;
 }
 
 void FixLiquidBridge::collect_step_contacts() {

@@ -20,6 +20,10 @@ class LiquidBridgeLaw : public capillary::BridgeLaw {
   double rupture_distance(const capillary::Contact& c, double volume) const override {
     return contact_->rupture_distance(type_[c.i], type_[c.j], radius_[c.i], radius_[c.j], volume);
   }
+  bool ruptured(const capillary::Contact& c, double volume) const override {
+    return contact_->beyond_rupture(type_[c.i], type_[c.j], radius_[c.i], radius_[c.j], volume,
+                                    c.gap);
+  }
   double laplace_pressure(const capillary::Contact& c, double volume) const override {
     return contact_->laplace_pressure(type_[c.i], type_[c.j], radius_[c.i], radius_[c.j], volume,
                                       c.gap);

@@ -57,6 +57,11 @@ class BridgeLaw {
   virtual double surface_tension() const = 0;
   /// s_c of a bridge of `volume` between grains c.i and c.j.
   virtual double rupture_distance(const Contact& c, double volume) const = 0;
+  /// c.gap >= s_c: the bridge ruptures. A law may decide it without s_c
+  /// (e.g. by a cubed comparison), but must give the same answer.
+  virtual bool ruptured(const Contact& c, double volume) const {
+    return c.gap >= rupture_distance(c, volume);
+  }
   /// Laplace pressure [Pa] of a bridge of `volume` at the contact's gap.
   virtual double laplace_pressure(const Contact& c, double volume) const = 0;
   /// M1: the volume with Laplace pressure `pressure` at the contact's gap,
@@ -104,11 +109,23 @@ class StageError : public std::runtime_error {
 struct Reach {
   double factor = HUGE_VAL;  // contact_distance_factor - 1
   double skin = 0.0;
+  // The reach was sized for bridges up to `sized_volume` between grains of
+  // radius >= `sized_radius` (at any contact angle in use): those are in
+  // reach without computing their s_c (0: no such bound).
+  double sized_volume = 0.0;
+  double sized_radius = HUGE_VAL;
+  bool sized_for(double volume, double Ri, double Rj) const {
+    return volume <= sized_volume && Ri >= sized_radius && Rj >= sized_radius;
+  }
 };
 
 /// Throws a (local) StageError if a bridge of `volume` rupturing at
 /// `rupture_distance` between grains of radii Ri, Rj is beyond the reach.
 void check_in_reach(const Reach& reach, double volume, double rupture_distance, double Ri,
                     double Rj);
+/// check_in_reach for contact c's bridge of `volume`, computing its s_c only
+/// where the reach was not sized for it (Reach::sized_for).
+void check_in_reach(const Reach& reach, const BridgeLaw& law, const Contact& c, double volume,
+                    const double* radius);
 
 }  // namespace capillary

@@ -37,6 +37,12 @@ void check_in_reach(const Reach& reach, double volume, double rupture_distance, 
   throw StageError(msg, false);
 }
 
+void check_in_reach(const Reach& reach, const BridgeLaw& law, const Contact& c, double volume,
+                    const double* radius) {
+  if (reach.sized_for(volume, radius[c.i], radius[c.j])) return;
+  check_in_reach(reach, volume, law.rupture_distance(c, volume), radius[c.i], radius[c.j]);
+}
+
 MigrationCounts MigrationStages::step(std::vector<Contact>& contacts, const Grains& grains,
                                       const MigrationParams& params) {
   begin(grains);
@@ -95,9 +101,8 @@ void MigrationStages::find_ruptures_and_contacts(std::vector<Contact>& contacts,
       continue;
     }
     if (c.gap > 0.0) {  // only a separated bridge can rupture
-      const double s_c = law_.rupture_distance(c, V);
-      check_in_reach(reach, V, s_c, radius[c.i], radius[c.j]);
-      if (c.gap >= s_c) {
+      check_in_reach(reach, law_, c, V, radius);
+      if (law_.ruptured(c, V)) {
         const double toward_j[3] = {-c.n[0], -c.n[1], -c.n[2]};
         events(c.i).record(toward_j, 0.5 * V);
         if (c.j_owned) events(c.j).record(c.n, 0.5 * V);

@@ -15,9 +15,8 @@ double SuctionStage::rupture_step(std::vector<Contact>& contacts, const Grains& 
   for (Contact& c : contacts) {
     const double V = *c.volume;
     if (V <= 0.0) continue;
-    const double s_c = law_.rupture_distance(c, V);
-    check_in_reach(reach, V, s_c, radius[c.i], radius[c.j]);
-    if (c.gap < s_c) continue;
+    check_in_reach(reach, law_, c, V, radius);
+    if (!law_.ruptured(c, V)) continue;
     grains.film[c.i] += 0.5 * V;
     if (c.j_owned) grains.film[c.j] += 0.5 * V;
     ruptures += c.ends();
@@ -43,7 +42,7 @@ SuctionResult SuctionStage::solve_step(std::vector<Contact>& contacts, const Gra
     const double V = !candidate ? 0.0 : trial_valid_ ? trial_volumes_[k] : suction_volume(c, P, nullptr, nullptr);
     *c.volume = V;
     if (V > 0.0)  // in reach until the next solve (with a skin's margin)
-      check_in_reach(reach, V, law_.rupture_distance(c, V), radius[c.i], radius[c.j]);
+      check_in_reach(reach, law_, c, V, radius);
     sums[0] += V * c.ends();
     if (V > 0.0 && before <= 0.0) sums[1] += c.ends();
     if (V <= 0.0 && before > 0.0) sums[2] += c.ends();

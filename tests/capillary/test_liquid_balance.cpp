@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "capillary/liquid_balance.h"
+#include "capillary/rupture.h"
 
 namespace {
 
@@ -42,6 +43,29 @@ TEST(BridgeReach, RequiredReachCoversTheLargestBridgeOfTheSmallestGrains) {
   EXPECT_TRUE(capillary::bridge_in_reach(s_c, skin, reach, r_min, r_min));
   EXPECT_TRUE(capillary::bridge_in_reach(1.04 * s_c, skin, reach, r_min, r_min));
   EXPECT_FALSE(capillary::bridge_in_reach(1.06 * s_c, skin, reach, r_min, r_min));
+}
+
+// What fix liquid/bridge relies on when it sizes the reach for V_max between
+// the smallest grains at the largest contact angle (Reach::sized_for): every
+// bridge up to V_max, between any grains of radius >= r_min, at any smaller
+// contact angle, is in reach, under either rupture law.
+TEST(BridgeReach, ReachSizedForTheLargestBridgeCoversEverySmallerOne) {
+  const double v_max = 4e-11, r_min = 4.5e-4, theta_max = 0.6, skin = 5e-5;
+  for (capillary::RuptureLaw law : {capillary::RuptureLaw::Lian, capillary::RuptureLaw::Willett}) {
+    const double s_max = capillary::rupture_distance(law, {r_min, r_min, theta_max, 0.07}, v_max);
+    const double reach = capillary::required_reach_factor(s_max, skin, r_min);
+    for (double v : {1e-14, 1e-12, 1e-11, 3.9e-11, v_max})
+      for (double Ri : {r_min, 5e-4, 1e-3})
+        for (double Rj : {r_min, 7e-4})
+          for (double theta : {0.0, 0.3, theta_max}) {
+            const double s_c = capillary::rupture_distance(law, {Ri, Rj, theta, 0.07}, v);
+            EXPECT_TRUE(capillary::bridge_in_reach(s_c, skin, reach, Ri, Rj))
+                << v << " " << Ri << " " << Rj << " " << theta;
+          }
+    // and a larger bridge is not (the sizing is not vacuous)
+    const double s_big = capillary::rupture_distance(law, {r_min, r_min, theta_max, 0.07}, 1.3 * v_max);
+    EXPECT_FALSE(capillary::bridge_in_reach(s_big, skin, reach, r_min, r_min));
+  }
 }
 
 }  // namespace

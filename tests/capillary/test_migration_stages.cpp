@@ -306,6 +306,31 @@ TEST(MigrationStages, ABridgeBeyondTheReachStops) {
   EXPECT_NO_THROW(stages.step(net.contacts, net.grains(), p));
 }
 
+// A reach sized for bridges up to V_max between grains of radius >= R_min
+// (Reach::sized_for) takes those bridges as in reach without their s_c;
+// larger bridges, or smaller grains, are checked.
+TEST(MigrationStages, TheReachCheckTrustsItsSizingAndChecksTheRest) {
+  capillary::Reach reach;
+  reach.factor = 0.05;  // too short for this law's s_c: every check fails
+  reach.skin = 1e-5;
+  reach.sized_volume = 2e-11;
+  reach.sized_radius = R;
+  EXPECT_TRUE(reach.sized_for(2e-11, R, 2 * R));
+  EXPECT_FALSE(reach.sized_for(2.000001e-11, R, R));
+  EXPECT_FALSE(reach.sized_for(1e-11, R, 0.999999 * R));
+  SimpleLaw law(kGamma, kA, kSc);
+  capillary::SerialExchange exchange;
+  MigrationStages stages(law, exchange);
+  MigrationParams p = params();
+  p.reach = reach;
+  Network sized(R, {kO, at(kO, unit(1, 0, 0), 2 * R + kSeparated)});
+  sized.add(0, 1, 1e-11);
+  EXPECT_NO_THROW(stages.step(sized.contacts, sized.grains(), p));
+  Network larger(R, {kO, at(kO, unit(1, 0, 0), 2 * R + kSeparated)});
+  larger.add(0, 1, 3e-11);
+  EXPECT_THROW(stages.step(larger.contacts, larger.grains(), p), capillary::StageError);
+}
+
 // The parallel pattern (doc/physics.md section 5) in one process: grains 0
 // and 1 sit at opposite faces of a periodic box of length kBox, so that
 // their bridge is held twice, as (0, image of 1) and (1, image of 0). Owned
