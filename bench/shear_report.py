@@ -5,15 +5,18 @@ report them: tools/bench.sh runs the cases, this script reads their logs.
     shear_report.py LOGDIR [--results FILE] [--label TEXT] [--load-start "..."]
                     [--exe-note TEXT] [--json FILE]
 
-LOGDIR holds one log per case, named n<N>_<model>_np<ranks>_r<rep>.log (the
-screen output of one LIGGGHTS run, with the "BENCH_RSS_KB <kB>" lines that
-/usr/bin/time -f prints per rank). Only the last run of a log counts (the
-sheared phase; a settle run before it is ignored). The report gives medians
-over the repetitions: particle-steps per second, the ratio of the time per
-particle-step to dry's (paired by repetition, same size and rank count), the
-2-rank speedup (paired by repetition), memory per grain, neighbour pairs and
-bridges per grain. It prints the table and, with --results, appends it as a
-section to that markdown file together with the machine and the date.
+LOGDIR holds one log per case, named <deck>_n<N>_<model>_np<ranks>_r<rep>.log
+(deck: the deck's `-var packing`, dense or loose; a name without it, as
+tools/bench.sh wrote them before the loose deck, is the dense deck). A log is
+the screen output of one LIGGGHTS run, with the "BENCH_RSS_KB <kB>" lines
+that /usr/bin/time -f prints per rank. Only the last run of a log counts (the
+sheared phase; a settle run before it is ignored). The report gives, per
+deck, medians over the repetitions: particle-steps per second, the ratio of
+the time per particle-step to dry's (paired by repetition, same deck, size
+and rank count), the 2-rank speedup (paired by repetition), memory per
+grain, neighbour pairs and bridges per grain. It prints one table per deck
+and, with --results, appends them as a section to that markdown file
+together with the machine and the date.
 """
 import argparse
 import datetime
@@ -25,6 +28,12 @@ import subprocess
 import sys
 
 MODELS = ["dry", "easo", "m2", "m2laplace", "m1"]
+DECKS = ["dense", "loose"]
+DECK_NAMES = {
+    "dense": "Dense deck (`-var packing dense`): the lattice collapsed into a random packing under 1 kPa",
+    "loose": "Loose deck (`-var packing loose`): the simple-cubic lattice settled by gravity alone into "
+             "upright columns, lateral gaps open",
+}
 MODEL_NAMES = {
     "dry": "dry Hertz (system `liggghts`)",
     "easo": "LIGGGHTS' `cohesion easo/capillary/viscous`",
@@ -39,7 +48,7 @@ _MEM = re.compile(r"^Memory usage per processor\s*=\s*(\S+)\s*Mbytes", re.M)
 _NEIGH = re.compile(r"^Total # of neighbors\s*=\s*(\d+)", re.M)
 _AVE = re.compile(r"^Ave neighs/atom\s*=\s*(\S+)", re.M)
 _RSS = re.compile(r"^BENCH_RSS_KB\s+(\d+)", re.M)
-_NAME = re.compile(r"^n(\d+)_([A-Za-z0-9]+)_np(\d+)_r(\d+)\.log$")
+_NAME = re.compile(r"^(?:([a-z]+)_)?n(\d+)_([A-Za-z0-9]+)_np(\d+)_r(\d+)\.log$")
 
 
 class LogError(ValueError):
@@ -117,7 +126,8 @@ def read_logs(logdir):
         m = _NAME.match(name)
         if not m:
             continue
-        rec = {"n": int(m.group(1)), "model": m.group(2), "np": int(m.group(3)), "rep": int(m.group(4))}
+        rec = {"deck": m.group(1) or "dense", "n": int(m.group(2)), "model": m.group(3),
+               "np": int(m.group(4)), "rep": int(m.group(5))}
         with open(os.path.join(logdir, name), errors="replace") as f:
             text = f.read()
         try:
@@ -133,27 +143,33 @@ def _median(values):
     return statistics.median(values) if values else None
 
 
+def _deck_order(deck):
+    return (DECKS.index(deck) if deck in DECKS else len(DECKS), deck)
+
+
 def summarise(records):
-    """One row per (n, model, np): medians, paired ratios to dry and 2-rank speedups."""
+    """One row per (deck, n, model, np): medians, and ratios to the dry run of
+    the same deck, size, ranks and repetition, and 2-rank speedups."""
     ok = [r for r in records if "error" not in r]
-    by = {(r["n"], r["model"], r["np"], r["rep"]): r for r in ok}
+    by = {(r["deck"], r["n"], r["model"], r["np"], r["rep"]): r for r in ok}
     rows = []
-    keys = sorted({(r["n"], r["model"], r["np"]) for r in records},
-                  key=lambda k: (k[0], MODELS.index(k[1]) if k[1] in MODELS else 99, k[2]))
-    for n, model, np_ in keys:
-        reps = [r for r in ok if (r["n"], r["model"], r["np"]) == (n, model, np_)]
-        failed = [r for r in records if (r["n"], r["model"], r["np"]) == (n, model, np_) and "error" in r]
+    keys = sorted({(r["deck"], r["n"], r["model"], r["np"]) for r in records},
+                  key=lambda k: (_deck_order(k[0]), k[1], MODELS.index(k[2]) if k[2] in MODELS else 99, k[3]))
+    for deck, n, model, np_ in keys:
+        case = (deck, n, model, np_)
+        reps = [r for r in ok if (r["deck"], r["n"], r["model"], r["np"]) == case]
+        failed = [r for r in records if (r["deck"], r["n"], r["model"], r["np"]) == case and "error" in r]
         ratio, speedup = [], []
         for r in reps:
-            dry = by.get((n, "dry", np_, r["rep"]))
+            dry = by.get((deck, n, "dry", np_, r["rep"]))
             if dry:
                 ratio.append(dry["pss"] / r["pss"])
-            one = by.get((n, model, 1, r["rep"]))
+            one = by.get((deck, n, model, 1, r["rep"]))
             if np_ != 1 and one:
                 speedup.append(r["pss"] / one["pss"])
         atoms = reps[0]["atoms"] if reps else None
         row = {
-            "n": n, "model": model, "np": np_, "runs": len(reps), "failed": len(failed),
+            "deck": deck, "n": n, "model": model, "np": np_, "runs": len(reps), "failed": len(failed),
             "errors": sorted({r["error"] for r in failed}),
             "atoms": atoms,
             "steps": _median([r["steps"] for r in reps]),
@@ -173,9 +189,9 @@ def summarise(records):
         else:
             row["kb_per_grain"] = None
         rows.append(row)
-    dry = {(r["n"], r["np"]): r for r in rows if r["model"] == "dry"}
+    dry = {(r["deck"], r["n"], r["np"]): r for r in rows if r["model"] == "dry"}
     for row in rows:
-        base = dry.get((row["n"], row["np"]))
+        base = dry.get((row["deck"], row["n"], row["np"]))
         row["extra_bytes_per_grain"] = None
         if base and base["memory_mb"] is not None and row["memory_mb"] is not None and row["atoms"]:
             row["extra_bytes_per_grain"] = ((row["memory_mb"] - base["memory_mb"]) * 1024.0 * 1024.0
@@ -189,21 +205,21 @@ def _fmt(value, spec):
 
 def table(rows):
     """The markdown table of summarise()'s rows."""
-    out = ["| grains | model | ranks | steps | particle-steps/s (median, min-max) | time / dry | "
+    out = ["| deck | grains | model | ranks | steps | particle-steps/s (median, min-max) | time / dry | "
            "2-rank speedup | LIGGGHTS MB/rank | kB/grain | bytes/grain over dry | RSS MB/rank | neighbours/grain | "
            "bridges/grain |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r["runs"] == 0:
-            out.append(f"| {r['n'] ** 3} | {r['model']} | {r['np']} | - | FAILED: {'; '.join(r['errors'])} "
+            out.append(f"| {r['deck']} | {r['n'] ** 3} | {r['model']} | {r['np']} | - | FAILED: {'; '.join(r['errors'])} "
                        "| - | - | - | - | - | - | - | - |")
             continue
         spread = (f"{r['pss']:.3g} ({r['pss_min']:.3g}-{r['pss_max']:.3g})" if r["runs"] > 1
                   else f"{r['pss']:.3g}")
         if r["failed"]:
             spread += f" ({r['failed']} failed)"
-        out.append("| {atoms} | {model} | {np} | {steps} | {spread} | {x} | {sp} | {mem} | {kb} | {extra} | {rss} | {nb} | {br} |"
-                   .format(atoms=r["atoms"], model=r["model"], np=r["np"], steps=int(r["steps"]), spread=spread,
+        out.append("| {deck} | {atoms} | {model} | {np} | {steps} | {spread} | {x} | {sp} | {mem} | {kb} | {extra} | {rss} | {nb} | {br} |"
+                   .format(deck=r["deck"], atoms=r["atoms"], model=r["model"], np=r["np"], steps=int(r["steps"]), spread=spread,
                            x=_fmt(r["x_dry"], ".2f"), sp=_fmt(r["speedup"], ".2f"),
                            mem=_fmt(r["memory_mb"], ".2f"), kb=_fmt(r["kb_per_grain"], ".2f"), extra=_fmt(r["extra_bytes_per_grain"], ".0f"),
                            rss=_fmt(r["rss_mb"], ".0f"), nb=_fmt(r["neighs_per_atom"], ".2f"),
@@ -232,7 +248,8 @@ def machine():
 def section(rows, label, load_start, exe_note, command):
     model, cores, load_end = machine()
     now = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
-    lines = [f"## Sheared deck (bench/bench_shear.in): {label}", "",
+    decks = sorted({r["deck"] for r in rows}, key=_deck_order)
+    lines = [f"## Sheared deck (bench/bench_shear.in, {', '.join(decks)}): {label}", "",
              f"{now}; {model}, {cores} cores; load average (1, 5, 15 min) {load_start or '?'} at the start, "
              f"{load_end} at the end."]
     if exe_note:
@@ -241,13 +258,16 @@ def section(rows, label, load_start, exe_note, command):
         lines.append(f"Command: `{command}`.")
     lines += ["",
               "Medians over the repetitions (interleaved). Time / dry: time per particle-step over dry's, "
-              "same size, ranks and repetition. 2-rank speedup: particle-steps/s on 2 ranks over 1 rank, "
+              "same deck, size, ranks and repetition. 2-rank speedup: particle-steps/s on 2 ranks over 1 rank, "
               "same repetition. kB/grain: LIGGGHTS' \"Memory usage per processor\" over the grains per rank; "
               "bytes/grain over dry: the same difference to dry's (what the model adds per grain). "
               "RSS: the largest resident set of a rank (/usr/bin/time). "
               "Neighbours/grain: LIGGGHTS' \"Ave neighs/atom\" (with `newton off` a pair across ranks counts "
-              "on both). Bridges/grain: liquid bridges at the end over all grains.", "",
-              table(rows), ""]
+              "on both). Bridges/grain: liquid bridges at the end over all grains."]
+    for deck in decks:
+        lines += ["", f"### {DECK_NAMES.get(deck, deck + ' deck')}", "",
+                  table([r for r in rows if r["deck"] == deck])]
+    lines.append("")
     return "\n".join(lines)
 
 

@@ -1,18 +1,24 @@
 #!/usr/bin/env bash
 # Benchmarks (not tests). One command, one sitting, on the machine at hand:
-# the dense sheared deck bench/bench_shear.in dry with the system `liggghts`,
+# the sheared decks of bench/bench_shear.in, dense (the packing settled
+# under 1 kPa, issue 8) and loose (the simple-cubic lattice settled by
+# gravity into upright columns, issue 25), dry with the system `liggghts`,
 # with LIGGGHTS' easo/capillary/viscous, with M2 (Willett and Young-Laplace
 # forces) and with M1 (every 10), each on 1 and 2 MPI ranks, at ~4 000 and
 # ~20 000 grains, repeated and interleaved. bench/shear_report.py turns the
-# logs into medians of particle-steps per second, ratios to dry (same ranks,
-# paired by repetition), 2-rank speedups, memory and neighbour pairs per
-# grain, and appends a section to bench/RESULTS.md with the machine and the
-# date. Timings on a shared machine are noisy: only the ratios within one
-# invocation mean something.
+# logs into medians of particle-steps per second, ratios to dry (same deck,
+# size and ranks, paired by repetition), 2-rank speedups, memory and
+# neighbour pairs per grain, one table per deck, and appends a section to
+# bench/RESULTS.md with the machine and the date. Timings on a shared
+# machine are noisy: only the ratios within one invocation mean something.
 #
 # Usage: tools/bench.sh [options]
 #   --quick            smoke use: 4096 grains, 1 repetition, 300 steps (M1 50),
 #                      no section in RESULTS.md unless --results is given
+#   --decks LIST       dense, loose or both (default dense,loose: issue 25's
+#                      targets are on both; the loose deck, with few contacts,
+#                      adds a fraction of the dense one's time); each deck is
+#                      settled once per size into the cache
 #   --sizes LIST       lattice counts n (n^3 grains) or grain counts, comma
 #                      separated (default 16,27 = 4096,19683; 4000 -> 16)
 #   --reps N           repetitions (default 3)
@@ -32,7 +38,7 @@
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
-quick=0 sizes="16,27" reps=3 steps=2000 m1_steps="" models="dry,easo,m2,m2laplace,m1" ranks="1,2"
+quick=0 decks="dense,loose" sizes="16,27" reps=3 steps=2000 m1_steps="" models="dry,easo,m2,m2laplace,m1" ranks="1,2"
 exe="" dry_exe="" label="" results="$REPO_ROOT/bench/RESULTS.md" no_results=0 results_set=0
 percontact=0 build=1
 cmdline="tools/bench.sh"
@@ -40,6 +46,7 @@ for a in "$@"; do case "$a" in *[[:space:]]*) cmdline+=" '$a'" ;; *) cmdline+=" 
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) quick=1; sizes=16; reps=1; steps=300; m1_steps=${m1_steps:-50} ;;
+    --decks) decks=$2; shift ;;
     --sizes) sizes=$2; shift ;;
     --reps) reps=$2; shift ;;
     --steps) steps=$2; shift ;;
@@ -108,32 +115,44 @@ ns=()
 for s in ${sizes//,/ }; do
   if [ "$s" -gt 100 ]; then ns+=("$("$python" -c "print(round($s ** (1/3)))")"); else ns+=("$s"); fi
 done
+IFS=, read -r -a deck_list <<<"$decks"
+for d in "${deck_list[@]}"; do
+  case "$d" in dense|loose) ;; *) echo "tools/bench.sh: unknown deck $d (dense or loose)" >&2; exit 1 ;; esac
+done
 IFS=, read -r -a model_list <<<"$models"
 IFS=, read -r -a rank_list <<<"$ranks"
 for m in "${model_list[@]}"; do
   case "$m" in dry|easo|m2|m2laplace|m1) ;; *) echo "tools/bench.sh: unknown model $m" >&2; exit 1 ;; esac
 done
 
-# The settled packings: once per size and deck version, dry on one rank.
+# The settled packings: once per deck (packing), size and version of the
+# deck file, dry on one rank; the deck names the file (data_file below).
 cache="$BUILD_DIR/bench_cache/$(sha1sum "$deck" | cut -c1-12)"
 mkdir -p "$cache"
-for n in "${ns[@]}"; do
-  if [ ! -s "$cache/bench_shear_n$n.data" ]; then
-    log "settling n=$n ($((n * n * n)) grains) once, dry, into the cache"
-    (cd "$cache" && nice -n "$NICE" "$dry_exe" -in "$deck" -var n "$n" -var stage settle -var cache "$cache" \
-       -log none -echo none > "settle_n$n.log" 2>&1) \
-      || { tail -5 "$cache/settle_n$n.log"; exit 1; }
-  fi
+data_file() {  # packing n
+  case "$1" in dense) echo "$cache/bench_shear_n$2.data" ;; *) echo "$cache/bench_shear_$1_n$2.data" ;; esac
+}
+for d in "${deck_list[@]}"; do
+  for n in "${ns[@]}"; do
+    if [ ! -s "$(data_file "$d" "$n")" ]; then
+      log "settling the $d deck, n=$n ($((n * n * n)) grains), once, dry, into the cache"
+      (cd "$cache" && nice -n "$NICE" "$dry_exe" -in "$deck" -var packing "$d" -var n "$n" -var stage settle \
+         -var cache "$cache" -log none -echo none > "settle_${d}_n$n.log" 2>&1) \
+        || { tail -5 "$cache/settle_${d}_n$n.log"; exit 1; }
+      [ -s "$(data_file "$d" "$n")" ] || { echo "tools/bench.sh: the settling wrote no $(data_file "$d" "$n")" >&2; exit 1; }
+    fi
+  done
 done
 
 work="$BUILD_DIR/bench_shear/$(date +%Y%m%d-%H%M%S)"
 mkdir -p "$work/logs"
 load_start=$(cut -d' ' -f1-3 /proc/loadavg)
-total=$(( reps * ${#ns[@]} * ${#rank_list[@]} * ${#model_list[@]} ))
-log "sheared deck: sizes ${ns[*]} (n), models ${models}, ranks ${ranks}, $reps repetitions, $steps steps (M1 $m1_steps); logs in $work/logs"
+total=$(( reps * ${#deck_list[@]} * ${#ns[@]} * ${#rank_list[@]} * ${#model_list[@]} ))
+log "sheared decks ${decks}: sizes ${ns[*]} (n), models ${models}, ranks ${ranks}, $reps repetitions, $steps steps (M1 $m1_steps); logs in $work/logs"
 log "load average at the start: $load_start"
 k=0 failed=0
 for rep in $(seq 1 "$reps"); do
+ for d in "${deck_list[@]}"; do
   for n in "${ns[@]}"; do
     for np in "${rank_list[@]}"; do
       # rotate the model order from one repetition to the next
@@ -143,22 +162,23 @@ for rep in $(seq 1 "$reps"); do
         k=$((k + 1))
         e=$exe; [ "$m" = dry ] && e=$dry_exe
         st=$steps; [ "$m" = m1 ] && st=$m1_steps
-        out="$work/logs/n${n}_${m}_np${np}_r${rep}.log"
+        out="$work/logs/${d}_n${n}_${m}_np${np}_r${rep}.log"
         # each rank's peak RSS: appended by /usr/bin/time to a side file (one
         # short O_APPEND write per rank; on the shared stderr the two lines mix)
         rm -f "$out.rss"
         if (cd "$work" && nice -n "$NICE" mpirun -np "$np" /usr/bin/time -a -o "$out.rss" -f "BENCH_RSS_KB %M" \
-              "$e" -in "$deck" -var n "$n" -var stage shear -var cache "$cache" -var model "$m" \
+              "$e" -in "$deck" -var packing "$d" -var n "$n" -var stage shear -var cache "$cache" -var model "$m" \
               -var nsteps "$st" -log none -echo none > "$out" 2>&1; rc=$?; cat "$out.rss" >> "$out" 2>/dev/null; \
               rm -f "$out.rss"; exit $rc); then
-          log "[$k/$total] n=$n $m np=$np rep $rep: $(awk '/^Loop time/ {t=$4; s=$9; a=$12} END {if (t > 0) printf "%.3g particle-steps/s (loop %.1f s)", a * s / t, t}' "$out")"
+          log "[$k/$total] $d n=$n $m np=$np rep $rep: $(awk '/^Loop time/ {t=$4; s=$9; a=$12} END {if (t > 0) printf "%.3g particle-steps/s (loop %.1f s)", a * s / t, t}' "$out")"
         else
           failed=$((failed + 1))
-          log "[$k/$total] n=$n $m np=$np rep $rep: FAILED ($(grep -m1 ERROR "$out" || tail -1 "$out"))"
+          log "[$k/$total] $d n=$n $m np=$np rep $rep: FAILED ($(grep -m1 ERROR "$out" || tail -1 "$out"))"
         fi
       done
     done
   done
+ done
 done
 
 note="dry: $(describe_exe "$(readlink -f "$dry_exe")"); the others: $(describe_exe "$exe")"

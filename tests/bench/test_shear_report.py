@@ -153,6 +153,7 @@ def test_ratios_are_paired_by_repetition_and_medians(tmp_path):
     write_case(tmp_path, "notes.txt", "not a case log")
     records = shear_report.read_logs(str(tmp_path))
     assert len(records) == 13
+    assert {r["deck"] for r in records} == {"dense"}     # names without a deck: the dense deck
     rows = {(r["model"], r["np"]): r for r in shear_report.summarise(records)}
     assert rows[("dry", 1)]["x_dry"] == 1.0
     assert rows[("m2", 1)]["x_dry"] == pytest.approx(2.5)
@@ -165,7 +166,7 @@ def test_ratios_are_paired_by_repetition_and_medians(tmp_path):
     assert rows[("m2", 2)]["kb_per_grain"] == pytest.approx(9.35276 * 1024 / 2048)
     assert rows[("m1", 1)]["runs"] == 0 and "max_bridge_volume" in rows[("m1", 1)]["errors"][0]
     text = shear_report.table(shear_report.summarise(records))
-    assert "| 4096 | m2 | 1 | 300 | 2.46e+05 (1.02e+05-4.92e+05) | 2.50 |" in text
+    assert "| dense | 4096 | m2 | 1 | 300 | 2.46e+05 (1.02e+05-4.92e+05) | 2.50 |" in text
     assert "FAILED" in text
 
 
@@ -179,7 +180,61 @@ def test_main_appends_a_section(tmp_path):
                               "--load-start", "1.00 2.00 3.00", "--json", str(tmp_path / "r.json")]) == 0
     text = results.read_text()
     assert text.startswith("# Recorded results\n")
-    assert "## Sheared deck (bench/bench_shear.in): before" in text
+    assert "## Sheared deck (bench/bench_shear.in, dense): before" in text
+    assert "### Dense deck" in text and "Loose deck" not in text
     assert "load average (1, 5, 15 min) 1.00 2.00 3.00 at the start" in text
-    assert "| 4096 | dry | 1 | 300 | 2.46e+06 | 1.00 |" in text
+    assert "| dense | 4096 | dry | 1 | 300 | 2.46e+06 | 1.00 |" in text
     assert os.path.exists(tmp_path / "r.json")
+
+
+def test_log_names_carry_the_deck(tmp_path):
+    write_case(tmp_path, "loose_n16_m2_np2_r3.log", dry_log(1.0, procs=2))
+    write_case(tmp_path, "dense_n27_m2laplace_np1_r1.log", dry_log(1.0))
+    write_case(tmp_path, "n16_dry_np1_r2.log", dry_log(1.0))
+    write_case(tmp_path, "loose_n16_dry_np1.log", dry_log(1.0))        # no repetition: not a case log
+    got = sorted((r["deck"], r["n"], r["model"], r["np"], r["rep"]) for r in shear_report.read_logs(str(tmp_path)))
+    assert got == [("dense", 16, "dry", 1, 2), ("dense", 27, "m2laplace", 1, 1), ("loose", 16, "m2", 2, 3)]
+
+
+def _two_decks(folder):
+    """Dense and loose logs of the same size, models and ranks, with different
+    times and memory: dense dry 1 s (8.23443 MB), m2 2.5 s; loose dry 0.25 s
+    (6.5 MB), m2 1.0 s, easo 0.75 s on 1 rank; on 2 ranks only dense has a dry run."""
+    m2 = SETTLE_THEN_SHEAR.replace("on 2 procs for 300", "on {p} procs for 300").replace("11.8322", "{loop}")
+    write_case(folder, "dense_n16_dry_np1_r1.log", dry_log(1.0))
+    write_case(folder, "dense_n16_m2_np1_r1.log", m2.format(p=1, loop=2.5))
+    write_case(folder, "loose_n16_dry_np1_r1.log", dry_log(0.25).replace("8.23443", "6.5"))
+    write_case(folder, "loose_n16_m2_np1_r1.log", m2.format(p=1, loop=1.0))
+    write_case(folder, "loose_n16_easo_np1_r1.log", dry_log(0.75))
+    write_case(folder, "dense_n16_dry_np2_r1.log", dry_log(0.6, procs=2))
+    write_case(folder, "loose_n16_m2_np2_r1.log", m2.format(p=2, loop=0.8))
+
+
+def test_decks_are_kept_apart_and_paired_with_their_own_dry_run(tmp_path):
+    _two_decks(tmp_path)
+    rows = {(r["deck"], r["model"], r["np"]): r for r in shear_report.summarise(shear_report.read_logs(str(tmp_path)))}
+    assert len(rows) == 7                                   # the same (n, model, ranks) twice: two rows
+    assert rows[("dense", "m2", 1)]["x_dry"] == pytest.approx(2.5)
+    assert rows[("loose", "m2", 1)]["x_dry"] == pytest.approx(4.0)      # 1.0 / 0.25, not 1.0 / 1.0
+    assert rows[("loose", "easo", 1)]["x_dry"] == pytest.approx(3.0)
+    assert rows[("loose", "dry", 1)]["x_dry"] == 1.0
+    assert rows[("loose", "m2", 2)]["x_dry"] is None                    # no loose dry run on 2 ranks
+    assert rows[("loose", "m2", 2)]["speedup"] == pytest.approx(1.25)   # loose m2, 1 rank over 2 ranks
+    assert rows[("loose", "m2", 1)]["extra_bytes_per_grain"] == pytest.approx((9.35276 - 6.5) * 2 ** 20 / 4096)
+    assert rows[("dense", "m2", 1)]["extra_bytes_per_grain"] == pytest.approx((9.35276 - 8.23443) * 2 ** 20 / 4096)
+    # the table order: the dense deck first, then the loose one
+    assert [r["deck"] for r in shear_report.summarise(shear_report.read_logs(str(tmp_path)))] == ["dense"] * 3 + ["loose"] * 4
+
+
+def test_section_has_one_table_per_deck(tmp_path):
+    _two_decks(tmp_path)
+    text = shear_report.section(shear_report.summarise(shear_report.read_logs(str(tmp_path))),
+                                "two decks", "1 2 3", "", "")
+    assert text.startswith("## Sheared deck (bench/bench_shear.in, dense, loose): two decks")
+    dense_at, loose_at = text.index("### Dense deck"), text.index("### Loose deck")
+    assert dense_at < loose_at
+    dense_part, loose_part = text[dense_at:loose_at], text[loose_at:]
+    assert "| dense | 4096 | m2 | 1 | 300 | 4.92e+05 | 2.50 |" in dense_part
+    assert "| loose | 4096 | m2 | 1 | 300 | 1.23e+06 | 4.00 |" in loose_part
+    assert "| loose |" not in dense_part and "| dense |" not in loose_part
+    assert loose_part.count("| loose | 4096 |") == 4
