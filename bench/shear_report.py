@@ -31,7 +31,7 @@ MODELS = ["dry", "easo", "m2", "m2laplace", "m1"]
 DECKS = ["dense", "loose"]
 DECK_NAMES = {
     "dense": "Dense deck (`-var packing dense`): the lattice collapsed into a random packing under 1 kPa",
-    "loose": "Loose deck (`-var packing loose`): the simple-cubic lattice settled by gravity alone into "
+    "loose": "Loose deck (`-var packing loose`): the simple-cubic lattice settled by gravity (no top pressure) into "
              "upright columns, lateral gaps open",
 }
 MODEL_NAMES = {

@@ -16,9 +16,9 @@
 #   --quick            smoke use: 4096 grains, 1 repetition, 300 steps (M1 50),
 #                      no section in RESULTS.md unless --results is given
 #   --decks LIST       dense, loose or both (default dense,loose: issue 25's
-#                      targets are on both; the loose deck, with few contacts,
-#                      adds a fraction of the dense one's time); each deck is
-#                      settled once per size into the cache
+#                      targets are on both; a loose case, with few contacts,
+#                      takes less than half the dense one's time); each deck
+#                      is settled once per size into the cache
 #   --sizes LIST       lattice counts n (n^3 grains) or grain counts, comma
 #                      separated (default 16,27 = 4096,19683; 4000 -> 16)
 #   --reps N           repetitions (default 3)
