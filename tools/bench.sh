@@ -150,6 +150,9 @@ load_start=$(cut -d' ' -f1-3 /proc/loadavg)
 total=$(( reps * ${#deck_list[@]} * ${#ns[@]} * ${#rank_list[@]} * ${#model_list[@]} ))
 log "sheared decks ${decks}: sizes ${ns[*]} (n), models ${models}, ranks ${ranks}, $reps repetitions, $steps steps (M1 $m1_steps); logs in $work/logs"
 log "load average at the start: $load_start"
+case ",$decks," in *,loose,*)
+  [ "$steps" -le 3000 ] || log "warning: the loose deck compacts under shear after about 3000 steps (bench/README.md); $steps steps measure it partly dense" ;;
+esac
 k=0 failed=0
 for rep in $(seq 1 "$reps"); do
  for d in "${deck_list[@]}"; do
