@@ -34,7 +34,9 @@
 #   --no-results       print only
 #   --percontact       also the per-contact Google benchmarks (bench_capillary)
 #   --no-build         do not build this tree (with the default --exe it must exist)
-# Environment: NICE (default 10), BUILD_DIR.
+# Environment: NICE (default 10), BUILD_DIR, BENCH_BINDING (Open MPI's binding
+# policy, default core; `none` with `taskset -c 1 tools/bench.sh ...` keeps the
+# runs on core 1 while another job has core 0).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
@@ -75,7 +77,7 @@ else
 fi
 # one mpirun at a time here: ranks bound to cores, Open MPI's default, as in
 # the recorded results (setup_mpi_env unbinds them for runs side by side)
-export OMPI_MCA_hwloc_base_binding_policy=core
+export OMPI_MCA_hwloc_base_binding_policy=${BENCH_BINDING:-core}
 exe=${exe:-$BUILD_DIR/liggghts-liquid}
 exe=$(readlink -f "$exe")
 dry_exe=${dry_exe:-$(command -v liggghts || true)}

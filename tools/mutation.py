@@ -69,6 +69,8 @@ EX = "src/liquid_exchange.cpp"
 WP = "src/fix_wedge_periodic.cpp"
 FX = "src/fix_liquid_bridge.cpp"
 PL = "src/granular_pair_liquid.h"
+CN = "src/capillary/contact_network.h"
+LW = "src/liquid_bridge_law.h"
 SC = "src/step_contacts.h"
 PAIR_LOOP = ("pytest", "test_pair_loop.py", "bit_for_bit and hertz_history and 1")
 
@@ -85,9 +87,13 @@ MUTATIONS = [
      "const double toward_j[3] = {-c.n[0], -c.n[1], -c.n[2]};\n        events(c.i).record(",
      "const double toward_j[3] = {c.n[0], c.n[1], c.n[2]};\n        events(c.i).record(",
      [U_STAGES, WEIGHTS]),
-    ("rupture_distance_times_1_2", MS,
-     "if (c.gap >= s_c) {", "if (c.gap >= 1.2 * s_c) {",
-     [U_STAGES, RUPTURE_DISTANCE]),
+    ("rupture_distance_times_1_2", CN,
+     "    return c.gap >= rupture_distance(c, volume);", "    return c.gap >= 1.2 * rupture_distance(c, volume);",
+     [U_STAGES, U_SUCTION]),
+    ("liquid_law_ruptures_at_1_2_s_c", LW,
+     "radius_[c.j], volume,\n                                    c.gap);",
+     "radius_[c.j], volume,\n                                    c.gap / 1.2);",
+     [RUPTURE_DISTANCE, ACC_M1_RUPTURE, SUCTION]),
     ("events_forward_skipped", MS,
      "  exchange_.forward(events_.data(), kEventStride, event_vector_offsets());\n", "",
      [U_STAGES, ACC_TOTALS_2, WEDGE_FACE]),
@@ -136,8 +142,8 @@ MUTATIONS = [
     ("m1_rupture_whole_volume_to_film", SS,
      "    grains.film[c.i] += 0.5 * V;", "    grains.film[c.i] += V;",
      [U_SUCTION, ACC_M1]),
-    ("m1_rupture_distance_times_1_2", SS,
-     "    if (c.gap < s_c) continue;", "    if (c.gap < 1.2 * s_c) continue;",
+    ("m1_rupture_decision_inverted", SS,
+     "    if (!law_.ruptured(c, V)) continue;", "    if (law_.ruptured(c, V)) continue;",
      [U_SUCTION, ACC_M1_RUPTURE, SUCTION, ACC_M1]),
     # --- ledger and bookkeeping
     ("ledger_removed_sign", LL,
@@ -154,13 +160,14 @@ MUTATIONS = [
      "  ledger_.add(sums[2]);\n", "",
      [U_LEDGER, WF_INSERT]),
     ("inserted_film_from_r_squared", BK,
-     "M_PI * std::pow(atom->radius[i], 3)", "M_PI * std::pow(atom->radius[i], 2)",
+     "insert_content * 4.0 / 3.0 * M_PI * std::pow(atom->radius[i], 3)",
+     "insert_content * 4.0 / 3.0 * M_PI * std::pow(atom->radius[i], 2)",
      [WF_INSERT]),
     ("deleted_partner_whole_bridge_to_film", CA,
      "if (values[volume_offset_] > 0.0) film[i] += 0.5 * values[volume_offset_];",
      "if (values[volume_offset_] > 0.0) film[i] += values[volume_offset_];",
      [ACC_DELETE_SLAB, ACC_DELETE, WF_DELETE]),
-    ("totals_ends_weight_dropped", FX,
+    ("totals_ends_weight_dropped", BK,
      "    sums[0] += *c.volume * c.ends();\n    sums[2] += c.ends();",
      "    sums[0] += *c.volume;\n    sums[2] += c.ends();",
      [ACC_TOTALS]),
