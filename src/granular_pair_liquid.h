@@ -55,7 +55,8 @@ namespace liquid {
 
 /// The pairs of a neighbour list that the pair loop visits until the next
 /// rebuild (their slots jj in each grain's list), listed by the first pass
-/// after the rebuild; the rest are dormant (LiquidGranularPair).
+/// after the rebuild; the rest are dormant (LiquidGranularPair). `build`:
+/// the timestep of the list's build.
 class LiquidActivePairs {
  public:
   bool valid_for(const LAMMPS_NS::NeighList* list, LAMMPS_NS::bigint build) const {
@@ -229,9 +230,13 @@ void LiquidGranularPair<Model>::compute_force(LAMMPS_NS::PairGran* pg, int eflag
   // that are not dormant; the later passes until the next rebuild visit
   // only those.
   const bool skip_dormant = fast_path && first_flags && dormant_pairs_stay_dormant();
-  const bool use_active = skip_dormant && active_.valid_for(list, neighbor->ncalls);
+  // (A pass at a step whose list was just built, ago == 0, lists again:
+  // LAMMPS resets ncalls at each run's setup, and `run 0` builds twice at
+  // one timestep, so neither tells a new list from the last one.)
+  const bool use_active =
+      skip_dormant && neighbor->ago > 0 && active_.valid_for(list, neighbor->lastcall);
   const bool list_active = skip_dormant && !use_active;
-  if (list_active) active_.begin(list, neighbor->ncalls);
+  if (list_active) active_.begin(list, neighbor->lastcall);
   else if (!skip_dormant) active_.invalidate();
   const double dormant_gap = this->dormant_gap();
   // The pairs visited until the next rebuild are numbered for the cache of

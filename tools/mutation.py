@@ -73,6 +73,7 @@ CN = "src/capillary/contact_network.h"
 LW = "src/liquid_bridge_law.h"
 SC = "src/step_contacts.h"
 PAIR_LOOP = ("pytest", "test_pair_loop.py", "bit_for_bit and hertz_history and 1")
+WF_REBUILD = ("pytest", "test_workflows.py", "dropped_by_a_rebuild_is_counted")
 
 # (name, file, old, new, tests): what it breaks is in the name.
 MUTATIONS = [
@@ -185,6 +186,9 @@ MUTATIONS = [
     ("pair_loop_dormant_without_margin", PL,
      "return 1.0001 * neighbor->skin;", "return 0.0 * neighbor->skin;",
      [PAIR_LOOP]),
+    ("pair_loop_keeps_the_last_runs_pairs", PL,
+     "skip_dormant && neighbor->ago > 0 && active_.valid_for", "skip_dormant && active_.valid_for",
+     [WF_REBUILD, PAIR_LOOP]),
     ("contact_force_cache_ignores_volume", SC,
      "    if (e.volume != volume) {", "    if (e.volume < 0.0) {",
      [PAIR_LOOP]),
