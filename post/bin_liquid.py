@@ -34,6 +34,9 @@ a few grains give outside the band (differences of neighbouring bins amplify
 the velocity noise by 1 / bin size, r d(omega)/dr by r / bin width, about 100
 in the paper's sector), which the continuum equation would turn into liquid
 drawn to the quieter bins (its steady state has |gamma_dot| q uniform).
+With ``rate_pooled`` (BinSettings; the pipeline's --rate-average pooled) every window takes
+|gamma_dot| from the velocities of all snapshots of the run's span pooled: the time-averaged
+field, for runs whose rattling is large against the drive (slow runs).
 
 Writes one CSV row per bin per window (SI units) and a quick-look PNG.
 """
@@ -352,6 +355,34 @@ def combine_window(grid, index, bounds, atom_records, bridge_records, fine_recor
     return WindowResult(index, bounds, sorted(atom_records), sorted(bridge_records), f)
 
 
+def pooled_velocity_window(grid, atom_records, fine_records, refine, rate_source, skip=frozenset()):
+    """The time-averaged velocity field: one window of all atoms snapshots but ``skip`` (the
+    state at rest), their bin sums added, with its |gamma_dot| (combine_window). The grains'
+    rattling, uncorrelated between snapshots, averages out as 1/sqrt(snapshots) there, while
+    each window's own field keeps the rattling of its few snapshots."""
+    steps = sorted(s for s in atom_records if s not in skip)
+    if not steps:
+        raise PostError("no sheared atoms snapshot whose velocities could be pooled")
+    return combine_window(grid, -1, (steps[0], steps[-1]), {s: atom_records[s] for s in steps}, {},
+                          {s: fine_records[s] for s in steps if s in fine_records}, refine, rate_source)
+
+
+def use_pooled_rate(result, pooled):
+    """Give a window the pooled field's |gamma_dot| where the window holds grains (the cells
+    the continuum solves on stay the window's); its own rate is kept as gamma_dot_window."""
+    f = result.fields
+    f["gamma_dot_window"] = f["gamma_dot"]
+    has_grains = np.nan_to_num(f["n_grains"]) > 0
+    f["gamma_dot"] = np.where(has_grains, pooled.fields["gamma_dot"], np.nan)
+
+
+def windows_span(windows):
+    """(first start, last end) of windows (None: open)."""
+    lo = [w[0] for w in windows]
+    hi = [w[1] for w in windows]
+    return (None if None in lo else min(lo)), (None if None in hi else max(hi))
+
+
 def in_window(step, bounds):
     lo, hi = bounds
     return (lo is None or step >= lo) and (hi is None or step <= hi)
@@ -389,6 +420,8 @@ class BinSettings:
     rate_refine: int = 1
     rate_source: str = "bins"              # 'bins' or 'erf' (see the module doc)
     skip_steps: frozenset = frozenset()    # snapshots left out (e.g. off the dump grid)
+    rate_pooled: bool = False              # every window's |gamma_dot| from all snapshots pooled
+    rate_pool_skip: frozenset = frozenset()  # snapshots left out of that pool (the state at rest)
 
 
 def refined(grid, n):
@@ -478,13 +511,17 @@ def off_grid_steps(steps, first_step=None, every=None):
     return off
 
 
-def bin_run(settings, atoms=None, bridges=None, bridge_records_out=None):
+def bin_run(settings, atoms=None, bridges=None, bridge_records_out=None, pooled_out=None):
     """Bin atoms and/or bridges dumps; return (grid, list of WindowResult).
 
     ``atoms``/``bridges`` are dump patterns (or None). Per-snapshot sums are
     kept (they are small), then combined into the requested windows. A dict
     ``bridge_records_out`` receives the per-snapshot bridge sums {step: {"n", "volume"}}
     (for profiles and band ratios of every snapshot from the same single read).
+    With ``settings.rate_pooled`` every window's |gamma_dot| is the one of the velocities of
+    all atoms snapshots from the first window's start to the last window's end pooled (also
+    those between the windows; not ``settings.rate_pool_skip``: pooled_velocity_window); a
+    list ``pooled_out`` receives that pooled window.
     """
     if settings.geometry not in GEOMETRIES:
         raise PostError("unknown geometry %r" % settings.geometry)
@@ -503,9 +540,14 @@ def bin_run(settings, atoms=None, bridges=None, bridge_records_out=None):
             return True
         return any(in_window(step, w) for w in settings.windows)
 
+    def want_atoms(step):  # the pool: every snapshot from the first window's start to the last's end
+        if settings.rate_pooled and settings.windows is not None and step not in settings.skip_steps:
+            return in_window(step, windows_span(settings.windows))
+        return want(step)
+
     if atoms is not None:
         for snap in dumpio.read_atoms(atoms, settings.liquid_column, required=required_atoms,
-                                      want=want, progress=settings.progress,
+                                      want=want_atoms, progress=settings.progress,
                                       label="binning atoms"):
             if grid is None:
                 grid = make_grid(settings, snap.box, snap.columns)
@@ -540,6 +582,13 @@ def bin_run(settings, atoms=None, bridges=None, bridge_records_out=None):
                                                                 "" if w[1] is None else w[1]))
         fr = {s: r for s, r in fine_recs.items() if in_window(s, w)}
         results.append(combine_window(grid, k, w, ar, br, fr, refine, settings.rate_source))
+    if settings.rate_pooled:
+        pooled = pooled_velocity_window(grid, atom_recs, fine_recs, refine, settings.rate_source,
+                                        settings.rate_pool_skip)
+        for res in results:
+            use_pooled_rate(res, pooled)
+        if pooled_out is not None:
+            pooled_out.append(pooled)
     if bridge_records_out is not None:
         bridge_records_out.update(bridge_recs)
     return grid, results

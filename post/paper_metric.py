@@ -33,6 +33,14 @@ with no shear: a minimum over noisy bins); and from summary.json the Q_b depleti
 per volume with its residual over the no-transport one. --profile-csv takes a profile
 (e.g. doc/results/sector_8turns_fig3.csv) and a column instead of a run folder.
 
+The grains' rattling (rattling(); section 5 of doc/results/fig3_level.md): the sd of
+omega = v_phi / r over the grains above 3 mm far from the band (r - R_s in -45..-15 mm, at
+rest, and 10..25 mm, turning with the drive), over the drive's Omega = 2 pi / period, from the
+atoms dump at the last window's last snapshot (columns rattling_inner, rattling_outer; with
+--series --rattling at every snapshot). The pipeline's |gamma_dot| from each window's own
+velocities fails once this is a few tenths (a slow drive: the rattling keeps its size);
+pipeline.py --rate-average pooled is the remedy (rate_average says which a row used).
+
 --series reads a run's bridge dumps itself (no pipeline needed) and gives the metric of
 every snapshot on the run's dump grid: liquid and bridge number per sample volume of the
 bridges above z_min, in r bins of 2.5 mm from run.json's r_inner to r_outer (bin volume
@@ -60,6 +68,10 @@ from postutil import HelpFormatter, PostError, read_csv, run_main
 FAR_MM = ((2.0, 16.0), (50.0, 78.0))
 BAND_MM = (16.0, 50.0)
 G = 9.81
+#: the rattling's regions, far from the band: r - R_s in these ranges [mm] (inner: at rest;
+#: outer: turning with the drive; 105-135 and 160-175 mm in the paper's cell)
+RATTLING_MM = ((-45.0, -15.0), (10.0, 25.0))
+RATTLING_Z_MIN = 3e-3   # [m]: grains above the bottom layer, which the rings hold
 
 
 def _in(x, lo, hi):
@@ -169,6 +181,49 @@ def inertial_number(r_c, d_omega, width, d_mean, phi, height, z, rho=2500.0):
     return gdot * d_mean / math.sqrt(p / rho), gdot, p
 
 
+def rattling(cols, omega_drive, r_slit, z_min, regions=RATTLING_MM):
+    """The grains' rattling in one atoms snapshot: the sd of omega = v_phi / r of the grains
+    above z_min in each region of ``regions`` (r - R_s [mm], far from the band, where the mean
+    flow is uniform), in units of the drive's Omega. Returns (inner, outer); NaN where a
+    region holds fewer than two grains. A slow drive keeps the rattling's absolute size, so
+    this grows with the period (fig3_level.md, section 5)."""
+    import bin_liquid
+    r, z, _, omega = bin_liquid.grain_coordinates(cols, "circular")
+    out = []
+    for lo, hi in regions:
+        sel = (z > z_min) & (r > r_slit + lo * 1e-3) & (r < r_slit + hi * 1e-3) & np.isfinite(omega)
+        out.append(float(np.std(omega[sel]) / abs(omega_drive)) if sel.sum() > 1 else math.nan)
+    return tuple(out)
+
+
+def dumps_by_step(run_dir, rs, name, default):
+    """{step: path} of a run's dumps (run.json's NAME pattern, else DEFAULT; also .gz) on its
+    dump grid (the first shear step and multiples of dump_every: a continued start is not)."""
+    import glob
+    import re
+    every, s0 = rs.get("dump_every"), rs.get("first_shear_step", 0)
+    pattern = os.path.join(run_dir, rs.get(name, default))
+    out = {}
+    for path in glob.glob(pattern) + glob.glob(pattern + ".gz"):
+        st = int(re.search(r"\.(\d+)\.dump", path).group(1))
+        if st == s0 or not every or st % int(every) == 0:
+            out[st] = path
+    return dict(sorted(out.items()))
+
+
+def rattling_of_step(run_dir, rs, step, z_min=RATTLING_Z_MIN):
+    """rattling() of the run's atoms dump at STEP: (inner, outer), NaN without that dump or
+    without a period in run.json."""
+    import dumpio
+    path = dumps_by_step(run_dir, rs, "atoms_dump", "atoms.*.dump").get(int(step))
+    if path is None or not rs.get("period"):
+        return math.nan, math.nan
+    for snap in dumpio.read_atoms([path], required=("x", "y", "z", "vx", "vy")):
+        if int(snap.timestep) == int(step):
+            return rattling(snap.columns, 2 * math.pi / float(rs["period"]), float(rs.get("slit", 0.150)), z_min)
+    return math.nan, math.nan
+
+
 def run_row(run_dir, z_min, rho, youngs_default):
     post = os.path.join(run_dir, "post")
     with open(os.path.join(run_dir, "run.json")) as fh:
@@ -221,6 +276,9 @@ def run_row(run_dir, z_min, rho, youngs_default):
         row["depletion_%s" % tag] = at[-1]["depletion_paper"] if at else math.nan
         row["contact_dip_%s" % tag] = at[-1]["contact_dip_paper"] if at else math.nan
         row["depletion_%s_t0" % tag] = ser[0]["depletion_paper"] if ser else math.nan
+    row["rattling_inner"], row["rattling_outer"] = (rattling_of_step(run_dir, rs, last_step)
+                                                    if last_step is not None else (math.nan, math.nan))
+    row["rate_average"] = sm.get("rate_average", "window")
     cont = sm.get("continuum", {})
     row["C_mm2"] = cont.get("C_mm2", math.nan)
     row["C_residual_ratio"] = cont.get("residual_over_no_transport", math.nan)
@@ -236,8 +294,8 @@ COLUMNS = ["run", "model", "turns", "period_s", "youngs_Pa", "depletion_paper", 
            "minimum_at_mm", "contact_dip_paper", "depletion_dumps", "contact_dip_dumps", "depletion_dumps_t0",
            "depletion_slab14", "contact_dip_slab14", "depletion_slab14_t0", "bridge_ratio", "liquid_ratio", "depletion_Qb",
            "W_bottom_mm", "W_mid_mm", "W_top_mm", "z_bottom_mm", "z_mid_mm", "z_top_mm", "phi_band",
-           "gamma_dot_mid", "P_mid_Pa", "I_mid", "P_over_E_mid", "C_mm2", "C_residual_ratio", "C_Qb_mm2",
-           "C_Qb_residual_ratio", "paperC_residual_ratio"]
+           "gamma_dot_mid", "P_mid_Pa", "I_mid", "P_over_E_mid", "rattling_inner", "rattling_outer",
+           "rate_average", "C_mm2", "C_residual_ratio", "C_Qb_mm2", "C_Qb_residual_ratio", "paperC_residual_ratio"]
 
 
 def fmt(v):
@@ -272,21 +330,18 @@ def snapshot_profiles(r, z, volume, r_inner, r_outer, z_min, bin_mm=2.5, z_max=m
     return (r_outer - cent) * 1e3, liq, num
 
 
-def series_rows(run_dir, z_min, z_max=math.inf):
-    """The paper's metric of every bridge snapshot of a run on its dump grid."""
-    import glob
-    import re
+def series_rows(run_dir, z_min, z_max=math.inf, with_rattling=False):
+    """The paper's metric of every bridge snapshot of a run on its dump grid; with_rattling:
+    also the grains' rattling (rattling()) of the atoms dump of the same step."""
     import dumpio
     with open(os.path.join(run_dir, "run.json")) as fh:
         rs = json.load(fh)
     every, s0 = rs.get("dump_every"), rs.get("first_shear_step", 0)
-    pattern = os.path.join(run_dir, rs.get("bridges_dump", "bridges.*.dump"))
-    paths = sorted(glob.glob(pattern) + glob.glob(pattern + ".gz"),
-                   key=lambda f: int(re.search(r"\.(\d+)\.dump", f).group(1)))
+    paths = dumps_by_step(run_dir, rs, "bridges_dump", "bridges.*.dump")
     if not paths:
-        raise PostError("%s: no bridge dumps %s" % (run_dir, pattern))
+        raise PostError("%s: no bridge dumps %s" % (run_dir, rs.get("bridges_dump", "bridges.*.dump")))
     rows = []
-    for path in paths:
+    for path in paths.values():
         for snap in dumpio.read_bridges([path]):
             st = int(snap.timestep)
             if st != s0 and every and st % int(every):
@@ -301,6 +356,8 @@ def series_rows(run_dir, z_min, z_max=math.inf):
                          "depletion_paper": a["depletion"], "depletion_paper_3bin": a3["depletion"],
                          "minimum_at_mm": a["at_mm"], "contact_dip_paper": n["depletion"],
                          "n_bridges": float(len(r))})
+            if with_rattling:
+                rows[-1]["rattling_inner"], rows[-1]["rattling_outer"] = rattling_of_step(run_dir, rs, st)
     return rows
 
 
@@ -337,6 +394,7 @@ def plot_series(rows, path, title=""):
 
 SERIES_COLUMNS = ["run", "step", "shear", "depletion_paper", "depletion_paper_3bin", "minimum_at_mm",
                   "contact_dip_paper", "n_bridges"]
+RATTLING_COLUMNS = ["rattling_inner", "rattling_outer"]
 
 
 def main(argv=None):
@@ -347,6 +405,11 @@ def main(argv=None):
     p.add_argument("--profile-csv", help="a profile CSV (distance_from_outer_wall [m] and columns) instead")
     p.add_argument("--column", action="append", default=[], help="with --profile-csv: the columns to measure")
     p.add_argument("--series", action="store_true", help="every bridge snapshot of each run, from its dumps")
+    p.add_argument("--rattling", action="store_true",
+                   help="--series: also the grains' rattling of each snapshot's atoms dump: the sd of "
+                        "omega over the grains above 3 mm far from the band (r - R_s in -45..-15 and "
+                        "10..25 mm), over the drive's Omega (the run rows always have it, at the last "
+                        "window's last snapshot)")
     p.add_argument("--plot", help="--series: draw the series into this PNG")
     p.add_argument("--title", default="", help="--plot: the figure's title")
     p.add_argument("--z-max-mm", type=float, default=math.inf,
@@ -377,12 +440,13 @@ def main(argv=None):
     if not a.runs:
         raise PostError("give run folders or --profile-csv")
     if a.series:
-        rows = [r for run in a.runs for r in series_rows(run, a.z_min_mm * 1e-3, a.z_max_mm * 1e-3)]
-        print(" ".join("%-12s" % c[:12] for c in SERIES_COLUMNS))
+        rows = [r for run in a.runs for r in series_rows(run, a.z_min_mm * 1e-3, a.z_max_mm * 1e-3, a.rattling)]
+        names = SERIES_COLUMNS + (RATTLING_COLUMNS if a.rattling else [])
+        print(" ".join("%-12s" % c[:12] for c in names))
         for r in rows:
-            print(" ".join("%-12s" % fmt(r[c])[:12] for c in SERIES_COLUMNS))
+            print(" ".join("%-12s" % fmt(r[c])[:12] for c in names))
         if a.csv:
-            write_table(a.csv, rows, SERIES_COLUMNS)
+            write_table(a.csv, rows, names)
         if a.plot:
             plot_series(rows, a.plot, a.title)
         return 0

@@ -11,7 +11,11 @@ Steps:
                      width in x (--rate-from erf, the default; or the bins'
                      differences, --rate-from bins); per-snapshot
                      band ratios (trend.csv) and, circular, the radial liquid profile
-                     (profile.csv) from the same single read of the dumps
+                     (profile.csv) from the same single read of the dumps; with
+                     --rate-average pooled every window's |gamma_dot| (and step 2's band)
+                     comes from the velocities of all sheared snapshots pooled instead of
+                     the window's own: the time-averaged field, for slow runs whose
+                     grains' rattling hides each snapshot's band
   2. shear_band   -> band.csv, band.png (last window)
   3. continuum    -> liquid-continuum (C++) fits C to every window after the first at
                      once (each at its own time, the rate averaged over the sheared
@@ -48,6 +52,8 @@ from runinfo import find_dumps, find_liquid_source, liquid_conservation, read_ru
 
 #: bins.csv columns the continuum equation can be fitted to (see --fit-quantity).
 FIT_QUANTITIES = ("bridge_liquid_content", "bridge_volume_mean", "liquid_content")
+#: where |gamma_dot| comes from (--rate-average): each window's velocities, or all snapshots pooled
+RATE_AVERAGES = ("window", "pooled")
 QUANTITY_WORDS = {"bridge_liquid_content": "bridge liquid per volume",
                   "bridge_volume_mean": "Q_b (mean bridge volume)",
                   "liquid_content": "liquid per volume (by grain centre)"}
@@ -260,6 +266,12 @@ def build_parser():
                    help="|gamma_dot| from one erf band fitted to those velocity bins (smooth, without "
                         "the noise floor of the bins' differences; bin_liquid.py), or from the bins' "
                         "differences themselves")
+    p.add_argument("--rate-average", choices=RATE_AVERAGES, default="window",
+                   help="the velocity field |gamma_dot| comes from: each window's own snapshots, or "
+                        "'pooled': every snapshot from the first window to the last (also those between "
+                        "the windows; not the state at rest) pooled into one time-averaged field, for "
+                        "runs whose grains' rattling is large against the drive (a slow drive: the "
+                        "rattling keeps its size); its band is also the one the depletion is measured in")
     p.add_argument("--a-range-mm", help="binned x or r range LO:HI [mm] (default: the box / run.json radii)")
     p.add_argument("--z-range-mm", help="binned z range LO:HI [mm] (default: 0 to run.json's height, else the box)")
     p.add_argument("--sector-angle", default="auto", help="circular: sector angle [rad] or auto")
@@ -300,6 +312,23 @@ def build_parser():
     p.add_argument("--no-figures", action="store_true", help="write the tables only")
     add_progress_options(p)
     return p
+
+
+def pooled_summary(pooled, st, step0, notes):
+    """The summary's entry of the pooled velocity field (--rate-average pooled): its snapshots,
+    their shear and its band's fit; a note where the band could not be fitted."""
+    s = {"snapshots": len(pooled.atom_steps), "steps": [min(pooled.atom_steps), max(pooled.atom_steps)]}
+    sh = st.shear(s["steps"], step0)
+    if sh is not None:
+        s["shear"] = [float(sh[0]), float(sh[1])]
+    bf = pooled.fields.get("band_field")
+    if bf is not None and bf.ok:
+        s["band_field"] = {"params": [float(x) for x in bf.params], "z_scale": bf.z_scale, "rms": bf.rms}
+    elif bf is not None:
+        s["band_field"] = {"failed": bf.message}
+        notes.append("no erf band could be fitted to the pooled velocities (%s): every window's "
+                     "|gamma_dot| is the binned rate of the pooled field" % bf.message)
+    return s
 
 
 def _solver_common(args, bins_csv, dt, quantity):
@@ -400,8 +429,12 @@ def run_pipeline(args):
         rate_refine=max(1, int(round(args.bin_width_mm / args.rate_bin_mm))), rate_from=args.rate_from)
     settings = bin_liquid.settings_from_args(ns)
     settings.skip_steps = frozenset(off)
-    bridge_recs = {}
-    grid, results = bin_liquid.bin_run(settings, atoms, bridges, bridge_records_out=bridge_recs)
+    settings.rate_pooled = args.rate_average == "pooled"
+    if settings.rate_pooled and args.rest_snapshot:  # the state at rest has no flow to average
+        settings.rate_pool_skip = frozenset([min(s for s in all_steps if s not in off)])
+    bridge_recs, pooled = {}, []
+    grid, results = bin_liquid.bin_run(settings, atoms, bridges, bridge_records_out=bridge_recs,
+                                       pooled_out=pooled)
     if len(results) < 2:
         raise PostError("need at least 2 windows (initial and final); have %d" % len(results))
     table = bin_liquid.results_table(grid, results, dt, None)
@@ -418,7 +451,7 @@ def run_pipeline(args):
                                     "rms": bf.rms}
         elif bf is not None:
             w["rate_band_field"] = {"failed": bf.message}
-            if not (r.index == 0 and args.rest_snapshot):
+            if not (r.index == 0 and args.rest_snapshot) and not pooled:
                 notes.append("window %d: no erf band could be fitted to its velocity (%s); its "
                              "|gamma_dot| is the binned one" % (r.index, bf.message))
         sh = st.shear([min(r.steps), max(r.steps)], step0)
@@ -428,16 +461,20 @@ def run_pipeline(args):
         summary["windows"].append(w)
     summary["shear_unit"] = st.shear_unit
     summary["rate_from"] = args.rate_from
+    summary["rate_average"] = args.rate_average
+    if pooled:
+        summary["rate_pooled"] = pooled_summary(pooled[0], st, step0, notes)
     last_text = summary["windows"][-1].get("shear_text") or "window %d" % results[-1].index
     if not args.no_figures:
         bin_liquid.plot_window(grid, results[-1], os.path.join(out, "bins.png"),
                                "%s (%s cell), %s:" % (st.label, st.geometry, last_text))
         summary["outputs"]["bins_png"] = os.path.join(out, "bins.png")
 
-    # 2. shear band (last window)
+    # 2. shear band (last window; or, pooled, of the time-averaged velocities)
     last = int(results[-1].index)
     rows = rows_of_window(table, last)
-    zs, fits = shear_band.fit_table(rows, st.geometry)
+    velocity_rows = bin_liquid.results_table(grid, pooled, dt, None) if pooled else rows
+    zs, fits = shear_band.fit_table(velocity_rows, st.geometry)
     band_csv = os.path.join(out, "band.csv")
     write_csv(band_csv, shear_band.fits_table(last, zs, fits), shear_band.CSV_COLUMNS)
     summary["outputs"]["band"] = band_csv
@@ -445,7 +482,7 @@ def run_pipeline(args):
     bsum["slit"] = st.slit
     summary["band"] = bsum
     if not args.no_figures:
-        shear_band.plot_band(rows, zs, fits, st.geometry, os.path.join(out, "band.png"), bsum,
+        shear_band.plot_band(velocity_rows, zs, fits, st.geometry, os.path.join(out, "band.png"), bsum,
                              "%s (%s cell), %s" % (st.label, st.geometry, last_text), slit=st.slit)
         summary["outputs"]["band_png"] = os.path.join(out, "band.png")
 
@@ -648,9 +685,9 @@ def format_summary(s):
     b = s["band"]
     a = "x" if s["geometry"] == "linear" else "R"
     if b.get("heights_fitted"):
-        lines.append("shear band (last window): %s_c = %.2f mm at the surface (slit at %.2f mm), "
+        lines.append("shear band (%s): %s_c = %.2f mm at the surface (slit at %.2f mm), "
                      "W = %.2f..%.2f mm (%d/%d heights fitted)"
-                     % (a, b["surface_centre"] * 1e3, s["slit"] * 1e3, b["width_min"] * 1e3,
+                     % ("pooled velocities" if s.get("rate_pooled") else "last window", a, b["surface_centre"] * 1e3, s["slit"] * 1e3, b["width_min"] * 1e3,
                         b["width_max"] * 1e3, b["heights_fitted"], b["heights"]))
     else:
         lines.append("shear band: no height could be fitted")
@@ -674,6 +711,13 @@ def format_summary(s):
                      % (c["active_cells"], c["dropped_cells"], c["cells_in_range"], c["dropped_rows"],
                         s.get("fit_z_min_mm", float("nan")), len(c.get("per_window", [])),
                         "fitted erf band" if s.get("rate_from") == "erf" else "binned velocity"))
+        rp = s.get("rate_pooled")
+        if rp:
+            lines.append("|gamma_dot| of every window from the velocities of %d snapshots pooled (steps %d..%d%s): "
+                         "the time-averaged field (--rate-average pooled); the band above is its"
+                         % (rp["snapshots"], rp["steps"][0], rp["steps"][1],
+                            ", %.3g-%.3g %s" % (rp["shear"][0], rp["shear"][1], s.get("shear_unit", ""))
+                            if rp.get("shear") else ""))
     dw = s.get("depletion_by_window")
     if dw:
         win = [k for k, w in enumerate(dw["window"]) if w >= 0]

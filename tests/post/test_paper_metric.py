@@ -174,3 +174,52 @@ def test_plot_series_draws_two_lines_per_run(tmp_path):
     data = sorted((ln.get_linestyle(), tuple(ln.get_ydata())) for ln in lines)
     assert ("-", (0.0, 50.0)) in data and ("--", (0.0, 20.0)) in data
     assert ("-", (10.0, 30.0)) in data and ("--", (0.0, 10.0)) in data
+
+
+def _atoms_rows(omega_drive):
+    """Grains of a fake sector (R_s = 150 mm) on the x axis (v_phi = v_y), hand-made omega:
+    inner region (r = 110, 120 mm, z = 5 mm) at rest, omega = +-0.1 Omega (sd 0.1 Omega); outer
+    (r = 165, 170, 172 mm) omega = Omega (1, 1 +- 0.3 sqrt(3/2)) (sd 0.3 Omega); left out: a
+    grain in the band (r = 150 mm) and one below 3 mm (r = 120 mm, z = 1 mm), both with a large
+    omega."""
+    om = omega_drive
+    grains = [(0.110, 0.005, 0.1 * om), (0.120, 0.005, -0.1 * om),
+              (0.165, 0.005, om), (0.170, 0.005, om * (1 + 0.3 * math.sqrt(1.5))),
+              (0.172, 0.005, om * (1 - 0.3 * math.sqrt(1.5))),
+              (0.150, 0.005, 5 * om), (0.120, 0.001, 7 * om)]
+    return [[k + 1, 1, r, 0.0, z, 0.0, w * r, 0.0, 8e-4, 0.0] for k, (r, z, w) in enumerate(grains)]
+
+
+def test_rattling_by_hand(tmp_path):
+    """The sd of omega far from the band over Omega, by hand (_atoms_rows): 0.1 inside, 0.3
+    outside; the band's grain and the one below 3 mm do not count; a second region pair at
+    rest without grains gives NaN. --series --rattling gives it per snapshot, the step without
+    an atoms dump NaN."""
+    from conftest import write_dump
+    period = 150.0
+    om = 2 * math.pi / period
+    names = "id type x y z vx vy vz radius c_liquid".split()
+    cols = {n: np.array([row[k] for row in _atoms_rows(om)]) for k, n in enumerate(names)}
+    inner, outer = pm.rattling(cols, om, 0.150, 3e-3)
+    assert inner == pytest.approx(0.1, rel=1e-9) and outer == pytest.approx(0.3, rel=1e-9)
+    assert all(math.isnan(v) for v in pm.rattling(cols, om, 0.150, 3e-3, regions=((-5.0, -2.0),)))
+    d = tmp_path / "run"
+    d.mkdir()
+    with open(d / "run.json", "w") as fh:
+        json.dump({"r_inner": 0.1, "r_outer": 0.18, "slit": 0.150, "period": period, "first_shear_step": 0,
+                   "dump_every": 100, "shear_per_step": 0.01}, fh)
+    write_dump(str(d / "atoms.100.dump"), [(100, names, _atoms_rows(om))])
+    bnames = ["c_br[%d]" % k for k in range(1, 10)]
+    bridges = [[1, 2, r, 0.0, 0.005, 1e-11, 0, 0, 0] for r in 0.10125 + 0.0025 * np.arange(32)]
+    for step in (0, 100):
+        write_dump(str(d / ("bridges.%d.dump" % step)), [(step, bnames, bridges)], kind="local")
+    rows = pm.series_rows(str(d), 3.4e-3, with_rattling=True)
+    assert [r["step"] for r in rows] == [0.0, 100.0]
+    assert math.isnan(rows[0]["rattling_inner"]) and math.isnan(rows[0]["rattling_outer"])
+    assert rows[1]["rattling_inner"] == pytest.approx(0.1) and rows[1]["rattling_outer"] == pytest.approx(0.3)
+    assert "rattling_inner" not in pm.series_rows(str(d), 3.4e-3)[1]
+    csv_path = tmp_path / "series.csv"
+    pm.main([str(d), "--series", "--rattling", "--csv", str(csv_path)])
+    with open(csv_path) as fh:
+        table = list(csv.DictReader(fh))
+    assert float(table[1]["rattling_outer"]) == pytest.approx(0.3, rel=1e-5)

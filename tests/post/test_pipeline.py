@@ -100,6 +100,41 @@ def test_c_from_the_erf_band_does_not_depend_on_the_bin_size_or_the_grains_rattl
     assert _c_of(tmp_path / "noisy", tmp_path / "n_bins", solver_binary, "--rate-from", "bins") < 0.2 * 0.0675
 
 
+def test_pooled_velocities_give_back_c_where_the_rattling_hides_each_snapshots_band(tmp_path, solver_binary):
+    """A slow run's symptom (doc/results/fig3_level.md, section 5): each grain's velocity carries
+    a rattling noise of the drive's size (sd = V, where the band's flow is the erf profile of
+    LinearSpec), every snapshot its own window. From each window's own velocities the fitted C
+    collapses (measured 0.0011 mm^2 at 0.99 of the no-transport residual: the noisy bands put
+    the rate where the liquid did not move); with --rate-average pooled every window takes the
+    band of all 8 sheared snapshots pooled (also those between the windows given; the state
+    at rest left out), whose noise is sqrt(8) times smaller, and C comes back within 10 % of
+    the generator's (measured 0.064 mm^2), the band's centre within 1.5 mm of the slit (measured
+    24.0 mm for 25 mm). At a third of that noise both give C (measured 0.075 and 0.071 mm^2)."""
+    spec = synthetic.LinearSpec(seed=7, bin_a=1.25e-3, grains_per_bin=4, bridges_per_bin=6,
+                                width0=4e-3, width1=3e-3, n_snapshots=9, velocity_noise=1.0)
+    synthetic.make_linear_run(str(tmp_path / "run"), spec)
+    steps = spec.steps()
+    every_snapshot = ["--n-windows", str(len(steps))]
+    c_own = _c_of(tmp_path / "run", tmp_path / "own", solver_binary, *every_snapshot)
+    assert c_own < 0.2 * 0.0675, c_own
+    c_pooled = _c_of(tmp_path / "run", tmp_path / "pooled", solver_binary, "--rate-average", "pooled", *every_snapshot)
+    assert c_pooled == pytest.approx(0.0675, rel=0.10), (c_own, c_pooled)
+    s = json.loads((tmp_path / "pooled" / "summary.json").read_text())
+    assert s["rate_average"] == "pooled"
+    assert s["rate_pooled"]["snapshots"] == len(steps) - 1          # the state at rest left out
+    assert s["rate_pooled"]["steps"] == [int(steps[1]), int(steps[-1])]
+    assert s["rate_pooled"]["band_field"]["params"][0] == pytest.approx(spec.x_c, abs=1.5e-3)
+    # two windows given, the pool still holds every sheared snapshot from the first to the last
+    two = "%d:%d,%d:%d" % (steps[0], steps[0], steps[-1], steps[-1])
+    _c_of(tmp_path / "run", tmp_path / "two", solver_binary, "--rate-average", "pooled", "--windows", two)
+    s2 = json.loads((tmp_path / "two" / "summary.json").read_text())
+    assert s2["rate_pooled"]["snapshots"] == len(steps) - 1
+    bins = read_csv(tmp_path / "two" / "bins.csv")  # every window holds the pooled rate
+    g0, g1 = (bins["gamma_dot"][bins["window"] == w] for w in (0, 1))
+    ok = np.isfinite(g0) & np.isfinite(g1)
+    assert ok.sum() > 100 and np.allclose(g0[ok], g1[ok])
+
+
 def test_c_does_not_depend_on_the_bin_size(tmp_path, solver_binary):
     """Grains at the erf velocity of their own position, Q made on a grid 8 x finer with the
     exact rate (W = 4..7 mm, as in the linear cell). With |gamma_dot| from the differences of
