@@ -18,7 +18,9 @@ and, on the same rows and bins of the last window of RUN/post/bins.csv, the same
 the number of bridges per sample volume: the contact-number dip (what M1's liquid follows).
 Beside them: the band/outside bridge-number ratio of the pipeline's trend (the README's
 metric), the band width W(z) of erf fits to the binned omega of bins.csv (post/shear_band.py;
-at each height the median over the sheared windows, robust against one snapshot's misfit) at the lowest fitted height, at mid
+at each height the median over the sheared windows, robust against one snapshot's misfit; where
+the pipeline ran with --rate-average pooled, its band.csv: the fits to the pooled velocities) at
+the lowest fitted height, at mid
 filling and at the top, the inertial number I and P/E at mid filling computed
 from the measured band (not from an assumed W):
 
@@ -224,8 +226,8 @@ def rattling_of_step(run_dir, rs, step, z_min=RATTLING_Z_MIN):
     return math.nan, math.nan
 
 
-def run_row(run_dir, z_min, rho, youngs_default):
-    post = os.path.join(run_dir, "post")
+def run_row(run_dir, z_min, rho, youngs_default, post_name="post"):
+    post = os.path.join(run_dir, post_name)
     with open(os.path.join(run_dir, "run.json")) as fh:
         rs = json.load(fh)
     with open(os.path.join(post, "summary.json")) as fh:
@@ -239,8 +241,9 @@ def run_row(run_dir, z_min, rho, youngs_default):
     con = paper_depletion(dist, nb)
     height = float(rs["height"])
     d_mean = float(rs["rmin"]) + float(rs["rmax"])
-    fitted = band_heights(sheared_band_fits(read_csv(os.path.join(post, "bins.csv"))),
-                          [0.0, height / 2, height])
+    pooled = sm.get("rate_average") == "pooled"  # the band of the pooled velocities: band.csv
+    band = read_csv(os.path.join(post, "band.csv")) if pooled else sheared_band_fits(read_csv(os.path.join(post, "bins.csv")))
+    fitted = band_heights(band, [0.0, height / 2, height], "last" if pooled else "median")
     row = {"run": os.path.basename(os.path.normpath(run_dir)), "model": rs.get("model", ""),
            "turns": sm["windows"][-1].get("shear", [math.nan, math.nan])[-1] if sm.get("windows") else math.nan,
            "period_s": rs.get("period", math.nan), "youngs_Pa": rs.get("youngs", youngs_default),
@@ -417,6 +420,8 @@ def main(argv=None):
                         "everywhere, so that the band's dilation heap above it does not count)")
     p.add_argument("--z-min-mm", type=float, default=3.4, help="bridges above this height (the paper's)")
     p.add_argument("--density", type=float, default=2500.0, help="grain density [kg/m^3] (the decks')")
+    p.add_argument("--post", default="post", help="the pipeline's output folder in each run folder "
+                                                  "(pipeline.py --out RUN/NAME)")
     p.add_argument("--csv", help="write the table here")
     a = p.parse_args(argv)
     if a.profile_csv:
@@ -450,7 +455,7 @@ def main(argv=None):
         if a.plot:
             plot_series(rows, a.plot, a.title)
         return 0
-    table = [run_row(r, a.z_min_mm * 1e-3, a.density, math.nan) for r in a.runs]
+    table = [run_row(r, a.z_min_mm * 1e-3, a.density, math.nan, a.post) for r in a.runs]
     print(" ".join("%-12s" % c[:12] for c in COLUMNS))
     for r in table:
         print(" ".join("%-12s" % fmt(r[c])[:12] for c in COLUMNS))

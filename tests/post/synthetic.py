@@ -118,6 +118,7 @@ class CircularSpec:
     total_steps: int = 20000
     n_snapshots: int = 3
     seed: int = 2
+    omega_noise: float = 0.0     # Gaussian noise on each grain's omega, in units of omega (rattling)
 
     def width(self, z):
         return self.width0 + self.width1 * np.asarray(z) / self.lz
@@ -339,8 +340,9 @@ def circular_profile(spec, r, z, depletion):
                       + 0.0 * np.asarray(z))
 
 
-def make_circular_run(outdir, spec=None, depletion=None, per_file=True, gz=False, name_suffix=""):
-    """Write a synthetic circular-sector run into ``outdir``; return a dict of facts."""
+def make_circular_run(outdir, spec=None, depletion=None, per_file=True, gz=False, name_suffix="", run_json=False):
+    """Write a synthetic circular-sector run into ``outdir``; return a dict of facts. run_json:
+    also the run.json a sector deck writes (the drive's period 2 pi / omega, no snapshot at rest)."""
     spec = spec or CircularSpec()
     depletion = spec.depletion if depletion is None else depletion
     os.makedirs(outdir, exist_ok=True)
@@ -356,6 +358,8 @@ def make_circular_run(outdir, spec=None, depletion=None, per_file=True, gz=False
         n = len(r)
         x, y = r * np.cos(phi), r * np.sin(phi)
         om = spec.omega * (0.5 - 0.5 * erf((r - spec.r_c) / spec.width(z)))
+        if spec.omega_noise:
+            om = om + spec.omega_noise * spec.omega * rng.standard_normal(n)
         vx, vy = -om * y, om * x
         radius = 0.775e-3 + rng.random(n) * 0.15e-3
         ids = np.arange(1, n + 1)
@@ -370,6 +374,15 @@ def make_circular_run(outdir, spec=None, depletion=None, per_file=True, gz=False
         bridges_w.write(int(step), "local", box, "ff ff ff", BRIDGE_HEADER, rows_b)
     atoms_w.close()
     bridges_w.close()
+    if run_json:
+        write_run_json(outdir, {"deck": "synthetic.py", "geometry": "circular", "model": "migration",
+                                "r_inner": spec.r_inner, "r_outer": spec.r_outer, "slit": spec.r_c,
+                                "height": spec.lz, "sector_angle": spec.sector, "rmin": 0.775e-3,
+                                "rmax": 0.925e-3, "period": 2 * math.pi / spec.omega, "dt": spec.dt,
+                                "shear_per_step": spec.dt * spec.omega / (2 * math.pi), "shear_unit": "turns",
+                                "first_snapshot_at_rest": False, "first_shear_step": int(spec.steps()[0]),
+                                "youngs": 1e6, "atoms_dump": os.path.basename(atoms_w.pattern),
+                                "bridges_dump": os.path.basename(bridges_w.pattern)})
     return {"spec": asdict(spec), "grid": grid, "depletion": depletion, "totals": totals,
             "atoms": atoms_w.pattern, "bridges": bridges_w.pattern}
 

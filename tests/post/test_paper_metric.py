@@ -223,3 +223,31 @@ def test_rattling_by_hand(tmp_path):
     with open(csv_path) as fh:
         table = list(csv.DictReader(fh))
     assert float(table[1]["rattling_outer"]) == pytest.approx(0.3, rel=1e-5)
+
+
+def test_run_rows_of_a_noisy_sector_with_and_without_pooled_velocities(tmp_path, solver_binary):
+    """A synthetic sector (synthetic.make_circular_run, 5 snapshots) whose grains' omega carries a
+    rattling of 0.2 Omega: the row's rattling is that, inside and outside (to 15 %; 2 grains per
+    bin, about 250 grains per region); rate_average says which velocities the pipeline used; with
+    --rate-average pooled the row's W and band centre are those of the pipeline's band.csv (the
+    fits to the pooled velocities), not the median of the windows' own fits."""
+    import pipeline
+    import synthetic
+    from postutil import read_csv
+    spec = synthetic.CircularSpec(n_snapshots=5, omega_noise=0.2)
+    run = tmp_path / "run"
+    synthetic.make_circular_run(str(run), spec, run_json=True)
+    rows = {}
+    for avg in ("window", "pooled"):
+        pipeline.run_pipeline(pipeline.build_parser().parse_args(
+            [str(run), "--bin-width-mm", "4", "--solver", solver_binary, "--no-c-of-z", "--no-figures",
+             "--rate-average", avg, "--out", str(run / ("post_" + avg))]))
+        rows[avg] = pm.run_row(str(run), 3.4e-3, 2500.0, math.nan, "post_" + avg)
+    for avg, row in rows.items():
+        assert row["rate_average"] == avg
+        assert row["rattling_inner"] == pytest.approx(0.2, rel=0.15), row
+        assert row["rattling_outer"] == pytest.approx(0.2, rel=0.15), row
+    band = read_csv(run / "post_pooled" / "band.csv")
+    mid = np.argmin(np.abs(band["z"] - spec.lz / 2))
+    assert rows["pooled"]["W_mid_mm"] == pytest.approx(band["width"][mid] * 1e3, rel=1e-9)
+    assert rows["pooled"]["W_mid_mm"] != rows["window"]["W_mid_mm"]
