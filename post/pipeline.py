@@ -16,7 +16,7 @@ Steps:
                      comes from the velocities of all sheared snapshots pooled instead of
                      the window's own: the time-averaged field, for slow runs whose
                      grains' rattling hides each snapshot's band
-  2. shear_band   -> band.csv, band.png (last window)
+  2. shear_band   -> band.csv, band.png (last window; --rate-average pooled: the pooled velocities)
   3. continuum    -> liquid-continuum (C++) fits C to every window after the first at
                      once (each at its own time, the rate averaged over the sheared
                      time up to it), on the cells that hold grains in every window,
@@ -687,7 +687,8 @@ def format_summary(s):
     if b.get("heights_fitted"):
         lines.append("shear band (%s): %s_c = %.2f mm at the surface (slit at %.2f mm), "
                      "W = %.2f..%.2f mm (%d/%d heights fitted)"
-                     % ("pooled velocities" if s.get("rate_pooled") else "last window", a, b["surface_centre"] * 1e3, s["slit"] * 1e3, b["width_min"] * 1e3,
+                     % ("pooled velocities" if s.get("rate_pooled") else "last window", a,
+                        b["surface_centre"] * 1e3, s["slit"] * 1e3, b["width_min"] * 1e3,
                         b["width_max"] * 1e3, b["heights_fitted"], b["heights"]))
     else:
         lines.append("shear band: no height could be fitted")
@@ -714,7 +715,7 @@ def format_summary(s):
         rp = s.get("rate_pooled")
         if rp:
             lines.append("|gamma_dot| of every window from the velocities of %d snapshots pooled (steps %d..%d%s): "
-                         "the time-averaged field (--rate-average pooled); the band above is its"
+                         "the time-averaged field (--rate-average pooled); the band above is fitted to it"
                          % (rp["snapshots"], rp["steps"][0], rp["steps"][1],
                             ", %.3g-%.3g %s" % (rp["shear"][0], rp["shear"][1], s.get("shear_unit", ""))
                             if rp.get("shear") else ""))
