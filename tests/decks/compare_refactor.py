@@ -42,6 +42,9 @@ import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_deck import mpi_command  # noqa: E402 (the same mpirun line as the deck tests)
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
 
@@ -64,18 +67,6 @@ def old_deck(commit, relpath, dest):
     with open(dest, "w") as f:
         f.write(text)
     return dest
-
-
-def mpi_command(mpiexec, np_):
-    cmd = [mpiexec, "-np", str(np_)]
-    try:
-        version = subprocess.run([mpiexec, "--version"], capture_output=True, text=True,
-                                 timeout=30).stdout
-    except (OSError, subprocess.SubprocessError):
-        version = ""
-    if "Open MPI" in version or "OpenRTE" in version:
-        cmd.append("--oversubscribe")
-    return cmd
 
 
 def run(args, deck, outdir, variables):
