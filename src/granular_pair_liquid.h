@@ -67,6 +67,7 @@ class LiquidActivePairs {
     build_ = build;
     first_.assign(1, 0);
     slots_.clear();
+    if (slots_.capacity() == 0) slots_.reserve(64);  // (slots() never offsets a null pointer)
   }
   void add(int jj) { slots_.push_back(jj); }
   void end_atom() { first_.push_back(static_cast<int>(slots_.size())); }
@@ -278,7 +279,7 @@ void LiquidGranularPair<Model>::compute_force(LAMMPS_NS::PairGran* pg, int eflag
     sidata.i = i;
     sidata.radi = radius[i];
     for (int k = 0; k < npairs; ++k) {
-      const int jj = slots ? slots[k] : k;
+      const int jj = use_active ? slots[k] : k;
       const int j = jlist[jj] & NEIGHMASK;
       const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
       const double rsq = dx * dx + dy * dy + dz * dz;
