@@ -111,7 +111,15 @@ class LiquidGranularPair : private LAMMPS_NS::Pointers,
     cmodel_.postSettings(hsetup);
     if (!ok) error->all(FLERR, keywords.error_message.c_str());
   }
-  void init_granular() override { cmodel_.connectToProperties(force->registry); }
+  // Every run's init (PairGran::init_style) forgets the listed pairs: each
+  // run's setup rebuilds the neighbour list and LIGGGHTS then sets
+  // neighbor->ncalls back to 0 (Verlet::setup), so a list made in the last
+  // run, whose only build was its setup's, would pass for the new one
+  // (valid_for: same list, same count, same inum) with stale slots.
+  void init_granular() override {
+    cmodel_.connectToProperties(force->registry);
+    active_.invalidate();
+  }
 
   // The restart file holds the model combination's hash code; reading it
   // back checks that the pair_style line names the same combination.
