@@ -73,6 +73,21 @@ def test_own_loop_is_liggghts_loop_bit_for_bit(name, nprocs, tmp_path):
 
 
 @pytest.mark.parametrize("nprocs", [1, 2])
+def test_own_loop_is_liggghts_loop_across_runs(nprocs, tmp_path):
+    """A second run after a first one whose only neighbour-list build was
+    its setup's: LIGGGHTS sets neighbor->ncalls back to 0 after each run's
+    setup build, so the pairs listed in the first run must not pass for the
+    second run's (the stale slots broke the circular deck's pre-shear: mass
+    ruptures, the liquid balance at 1e-4, bridges lost at a rebuild)."""
+    ours = run_with(None, nprocs, tmp_path / "ours", nfirst=10)
+    theirs = run_with("liggghts", nprocs, tmp_path / "liggghts", nfirst=10)
+    builds = [int(m) for m in re.findall(r"Neighbor list builds = (\d+)", ours.output)]
+    assert builds[0] == 0, "the first run must rebuild only at its setup"
+    assert physics_rows(ours) == physics_rows(theirs)
+    assert abs(ours.last("f_liquid[7]")) < 1e-12
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
 def test_own_loop_visits_only_pairs_that_can_act(nprocs, tmp_path, monkeypatch):
     """The first pass after a rebuild lists the pairs that can touch or hold
     a bridge before the next one; the others (closed, dry, farther apart
