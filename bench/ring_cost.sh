@@ -25,9 +25,12 @@
 #   --out DIR        run folders and table.md (default build/ring_cost)
 #   --cpus1 LIST     taskset CPU list of the settle and the 1-rank runs
 #   --cpus2 LIST     taskset CPU list of the multi-rank runs
-#   --pause-pid PID  stop process PID (kill -STOP) during the multi-rank runs
-#                    and resume it (kill -CONT) right after, also on error or
-#                    interrupt (trap); those runs then get a time limit
+#   --pause-pid PIDS stop these processes (comma separated; kill -STOP) during
+#                    the multi-rank runs and resume them (kill -CONT) right
+#                    after, also on error or interrupt (trap); those runs then
+#                    get a time limit
+#   --pause-pattern P  the same for the processes `pgrep -f P` finds at the
+#                    moment of the pause (e.g. a chain of runs that moves on)
 #   --pause-max-min M  that limit in minutes (default 25)
 # Environment: NICE (default 0), PYTHON (default /usr/bin/python3).
 # Open MPI's binding is switched off (OMPI_MCA_hwloc_base_binding_policy=none)
@@ -50,6 +53,7 @@ OUT="$REPO/build/ring_cost"
 CPUS1=""
 CPUS2=""
 PAUSE_PID=""
+PAUSE_PATTERN=""
 PAUSE_MAX=25
 EXTRA=()
 PY="${PYTHON:-/usr/bin/python3}"
@@ -72,6 +76,7 @@ while [ $# -gt 0 ]; do
     --cpus1) CPUS1="$2"; shift 2 ;;
     --cpus2) CPUS2="$2"; shift 2 ;;
     --pause-pid) PAUSE_PID="$2"; shift 2 ;;
+    --pause-pattern) PAUSE_PATTERN="$2"; shift 2 ;;
     --pause-max-min) PAUSE_MAX="$2"; shift 2 ;;
     -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d'; exit 0 ;;
     *) echo "ring_cost.sh: unknown option $1" >&2; exit 2 ;;
@@ -92,7 +97,8 @@ log() { printf '[%s] ring_cost: %s\n' "$(date -u '+%F %T')" "$*"; }
 PAUSED=0
 resume() {
   if [ "$PAUSED" = 1 ] && [ -n "$PAUSE_PID" ]; then
-    kill -CONT "$PAUSE_PID" 2>/dev/null || true
+    local pid
+    for pid in ${PAUSE_PID//,/ }; do kill -CONT "$pid" 2>/dev/null || true; done
     PAUSED=0
     log "resumed $PAUSE_PID"
   fi
@@ -167,9 +173,20 @@ done
 for np in "${RANK_LIST[@]}"; do
   if [ "$np" = 1 ]; then continue; fi
   limit=0
+  if [ -n "$PAUSE_PATTERN" ]; then
+    # (not this script, nor its subshells: their command line holds the pattern)
+    PAUSE_PID=""
+    found=$(pgrep -f "$PAUSE_PATTERN" || true)
+    for pid in $found; do
+      cmd=$( { tr '\0' ' ' < "/proc/$pid/cmdline"; } 2>/dev/null || true)
+      case "$cmd" in ""|*ring_cost.sh*) continue ;; esac
+      PAUSE_PID="${PAUSE_PID:+$PAUSE_PID,}$pid"
+    done
+    [ -n "$PAUSE_PID" ] || log "nothing matches --pause-pattern: no pause"
+  fi
   if [ -n "$PAUSE_PID" ]; then
-    kill -STOP "$PAUSE_PID"
     PAUSED=1
+    for pid in ${PAUSE_PID//,/ }; do kill -STOP "$pid" 2>/dev/null || log "could not stop $pid"; done
     limit="$PAUSE_MAX"
     log "paused $PAUSE_PID (at most $PAUSE_MAX min per run)"
   fi
