@@ -32,6 +32,8 @@
 #   --pause-pattern P  the same for the processes `pgrep -f P` finds at the
 #                    moment of the pause (e.g. a chain of runs that moves on)
 #   --pause-max-min M  that limit in minutes (default 25)
+#   --pause-single   pause for the single-rank runs too (e.g. to run one on the
+#                    core the paused process frees: --cpus1 0)
 # Environment: NICE (default 0), PYTHON (default /usr/bin/python3).
 # Open MPI's binding is switched off (OMPI_MCA_hwloc_base_binding_policy=none)
 # so that --cpus1/--cpus2 decide where the ranks run.
@@ -54,6 +56,7 @@ CPUS1=""
 CPUS2=""
 PAUSE_PID=""
 PAUSE_PATTERN=""
+PAUSE_SINGLE=0
 PAUSE_MAX=25
 EXTRA=()
 PY="${PYTHON:-/usr/bin/python3}"
@@ -77,6 +80,7 @@ while [ $# -gt 0 ]; do
     --cpus2) CPUS2="$2"; shift 2 ;;
     --pause-pid) PAUSE_PID="$2"; shift 2 ;;
     --pause-pattern) PAUSE_PATTERN="$2"; shift 2 ;;
+    --pause-single) PAUSE_SINGLE=1; shift ;;
     --pause-max-min) PAUSE_MAX="$2"; shift 2 ;;
     -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d'; exit 0 ;;
     *) echo "ring_cost.sh: unknown option $1" >&2; exit 2 ;;
@@ -168,10 +172,12 @@ measure() {  # measure NP CPUS LIMIT
   fi
 }
 for np in "${RANK_LIST[@]}"; do
-  if [ "$np" = 1 ]; then measure 1 "$CPUS1" 0; fi
+  if [ "$np" = 1 ] && [ "$PAUSE_SINGLE" = 0 ]; then measure 1 "$CPUS1" 0; fi
 done
 for np in "${RANK_LIST[@]}"; do
-  if [ "$np" = 1 ]; then continue; fi
+  if [ "$np" = 1 ] && [ "$PAUSE_SINGLE" = 0 ]; then continue; fi
+  cpus="$CPUS2"
+  if [ "$np" = 1 ]; then cpus="$CPUS1"; fi
   limit=0
   if [ -n "$PAUSE_PATTERN" ]; then
     # (not this script, nor its subshells: their command line holds the pattern)
@@ -190,7 +196,7 @@ for np in "${RANK_LIST[@]}"; do
     limit="$PAUSE_MAX"
     log "paused $PAUSE_PID (at most $PAUSE_MAX min per run)"
   fi
-  measure "$np" "$CPUS2" "$limit"
+  measure "$np" "$cpus" "$limit"
   resume
 done
 
@@ -225,13 +231,17 @@ for run in runs:
         if header and data:
             bridges = float(data[header.index("bridges")])
             balance = float(data[header.index("balance")])
-    rss = []
+    rss, cpu = [], []
     for rank in range(np_):
         path = os.path.join(folder, f"time.{rank}")
         if os.path.exists(path):
-            kb = last(r"Maximum resident set size \(kbytes\): (\d+)", open(path).read(), int)
+            tv = open(path).read()
+            kb = last(r"Maximum resident set size \(kbytes\): (\d+)", tv, int)
             if kb:
                 rss.append(kb / 1024.0)
+            pc = last(r"Percent of CPU this job got: (\d+)%", tv, int)
+            if pc is not None:
+                cpu.append(pc)
     ms = 1e3 * t / steps
     us = 1e6 * t * np_ / (steps * atoms)
     steps8 = 8 * period / dt if dt and period else None
@@ -239,20 +249,21 @@ for run in runs:
     rows.append(dict(deck=deck, atoms=atoms, np=np_, steps=steps, ms=ms, us=us, mem=mem,
                      rss=max(rss) if rss else None, neigh=neigh,
                      bridges=bridges / atoms if bridges is not None else None,
-                     balance=balance, steps8=steps8, core_h8=core_h8))
+                     balance=balance, steps8=steps8, core_h8=core_h8,
+                     cpu=min(cpu) if cpu else None))
 
 def f(x, fmt):
     return "-" if x is None else format(x, fmt)
 
 lines = ["| deck | grains | ranks | steps | ms per step | core us per grain-step | "
          "LIGGGHTS MB per rank | peak RSS MB per rank (max) | neighbours per grain | "
-         "bridges per grain | liquid balance | 8 turns: core hours |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "bridges per grain | liquid balance | 8 turns: core hours | CPU % (least rank) |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 for r in rows:
     lines.append(f"| {r['deck']} | {r['atoms']} | {r['np']} | {r['steps']} | {f(r['ms'], '.1f')} | "
                  f"{f(r['us'], '.3f')} | {f(r['mem'], '.0f')} | {f(r['rss'], '.0f')} | "
                  f"{f(r['neigh'], '.2f')} | {f(r['bridges'], '.2f')} | {f(r['balance'], '.1e')} | "
-                 f"{f(r['core_h8'], '.0f')} |")
+                 f"{f(r['core_h8'], '.0f')} | {f(r['cpu'], 'd')} |")
 settle_log = ring_pack[:-len(".restart")] + ".log"
 notes = []
 if os.path.exists(settle_log):
@@ -269,7 +280,8 @@ if notes:
     text += "\n" + "; ".join(notes) + ".\n"
 text += ("\nneighbours per grain: LIGGGHTS' Ave neighs/atom (half list, newton off: a pair "
          "across ranks counts on both); 8 turns: 8 x period / dt steps at the measured core "
-         "time per grain-step.\n")
+         "time per grain-step; CPU %: the share of a core the least served rank got over its whole "
+         "run (/usr/bin/time), below about 95 the wall times include waiting for a shared core.\n")
 open(out, "w").write(text)
 print(text)
 EOF
