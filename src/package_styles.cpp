@@ -9,8 +9,8 @@
 //
 // LIGGGHTS 3.8 compiles one pair class per combination of contact models
 // (template GranStyle<normal, tangential, cohesion, rolling, surface>), so
-// a new cohesion model is usable with exactly the combinations listed in
-// kGranVariants below. Fixes and computes go into Modify's style tables.
+// a new cohesion model is usable with exactly the combinations registered:
+// register_gran_styles() in liquid_gran_styles.h. Fixes and computes go into Modify's style tables.
 //
 // `clear` (Input::clear: lmp->destroy(); lmp->create(); lmp->post_create())
 // builds new style tables from LIGGGHTS' compiled-in lists, which do not
@@ -41,8 +41,7 @@
 #include "lammps.h"
 #include "modify.h"
 
-#include "cohesion_model_liquid_bridge.h"
-#include "granular_pair_liquid.h"
+#include "liquid_gran_styles.h"
 #include "package_styles.h"
 #include "private_access.h"
 
@@ -58,49 +57,12 @@ using namespace LIGGGHTS::ContactModels;
 
 const char* const kCohesionModel = "liquid/bridge";
 
-bool use_liggghts_pair_loop() {
-  const char* loop = getenv("LIQUID_PAIR_LOOP");
-  return loop && strcmp(loop, "liggghts") == 0;
-}
-
-template <int Normal, int Tangential, int Rolling>
-void register_gran_variant() {
-  typedef GranStyle<Normal, Tangential, COHESION_LIQUID_BRIDGE, Rolling, SURFACE_DEFAULT> Style;
-  typedef ContactModel<Style> Model;
-  LIGGGHTS::PairStyles::Factory::instance().addStyle(
-      "gran", Style::HASHCODE,
-      [](LAMMPS_NS::LAMMPS* lmp, LAMMPS_NS::PairGran* parent, int64_t hash)
-          -> LIGGGHTS::PairStyles::IGranularPairStyle* {
-        // The package's pair loop (granular_pair_liquid.h); LIGGGHTS' own
-        // with LIQUID_PAIR_LOOP=liggghts (the tests compare the two).
-        if (use_liggghts_pair_loop())
-          return new LIGGGHTS::PairStyles::Granular<Model>(lmp, parent, hash);
-        return new LiquidGranularPair<Style>(lmp, parent, hash);
-      });
-  LIGGGHTS::Walls::Factory::instance().addStyle(
-      "gran", Style::HASHCODE,
-      [](LAMMPS_NS::LAMMPS* lmp, LAMMPS_NS::FixWallGran* parent, int64_t hash)
-          -> LIGGGHTS::Walls::IGranularWall* {
-        return new LIGGGHTS::Walls::Granular<Model>(lmp, parent, hash);
-      });
-}
-
-template <int Normal, int Tangential>
-void register_rolling_variants() {
-  register_gran_variant<Normal, Tangential, ROLLING_OFF>();
-  register_gran_variant<Normal, Tangential, ROLLING_EPSD2>();
-  register_gran_variant<Normal, Tangential, ROLLING_CDT>();
-}
-
-// The model combinations `cohesion liquid/bridge` can be used with:
-// model hooke | hertz, tangential history | no_history,
-// rolling_friction off | epsd2 | cdt, surface default.
+// The pair_style gran / fix wall/gran combinations of cohesion liquid/bridge,
+// with the package's pair loop: liquid_gran_styles.h, shared with the
+// source-tree build (source_tree_registration.cpp).
 void register_cohesion_model() {
   Factory::instance().addCohesionModel(kCohesionModel, COHESION_LIQUID_BRIDGE);
-  register_rolling_variants<HOOKE, TANGENTIAL_HISTORY>();
-  register_rolling_variants<HOOKE, TANGENTIAL_NO_HISTORY>();
-  register_rolling_variants<HERTZ, TANGENTIAL_HISTORY>();
-  register_rolling_variants<HERTZ, TANGENTIAL_NO_HISTORY>();
+  register_gran_styles();
 }
 
 // LAMMPS instances whose construction ran our post_create().

@@ -4,8 +4,11 @@
 # given is not modified), run tools/install_into_liggghts.sh, then the style
 # generation `make auto` starts with (Make.sh style, Make.sh models), and
 # check that LIGGGHTS' generated style headers name every style of the
-# package, that the 12 pair_style gran combinations are instantiated, and
-# that --uninstall removes every installed file. Nothing is compiled.
+# package, that LIGGGHTS' own list of pair_style gran combinations
+# (style_contact_model.h) has none with cohesion liquid/bridge (the
+# installed source_tree_registration.cpp registers those, with the package's
+# pair loop), and that --uninstall removes every installed file. Nothing is
+# compiled.
 # Takes a few minutes (Make.sh models loops over 3888 model combinations in
 # the shell).
 #
@@ -47,9 +50,15 @@ for h in compute_liquid_atom.h compute_liquid_bridge_local.h; do
 done
 check "style_cohesion_model.h includes cohesion_model_liquid_bridge.h" \
   has_line "$T/style_cohesion_model.h" '#include "cohesion_model_liquid_bridge.h"'
+# LIGGGHTS must not register the combinations itself (it would replace the
+# package's loop at every start-up; source_tree_registration.cpp's
+# static_assert stops the build then)
 n=$(grep -c 'COHESION_LIQUID_BRIDGE' "$T/style_contact_model.h" || true)
-check "style_contact_model.h has the 12 combinations with COHESION_LIQUID_BRIDGE (found $n)" \
-  test "$n" -eq 12
+check "style_contact_model.h has no combination with COHESION_LIQUID_BRIDGE (found $n)" \
+  test "$n" -eq 0
+for f in source_tree_registration.cpp liquid_gran_styles.h granular_pair_liquid.h; do
+  check "$f installed (the pair loop's registration)" test -f "$T/$f"
+done
 check "Makefile.user adds the include paths" grep -q '^LMP_INC += -iquote\.\.' "$T/MAKE/Makefile.user"
 
 # every style the CMake route registers (src/package_styles.cpp) is also in
@@ -68,7 +77,7 @@ manifest=$(cat "$T/.liggghts-liquid-files")
 left=0
 for f in $manifest; do [ -e "$T/$f" ] && left=1; done
 check "--uninstall removes every installed file" test "$left" -eq 0
-check "--uninstall removes the whitelist lines" \
+check "no whitelist line with COHESION_LIQUID_BRIDGE after --uninstall" \
   bash -c "! grep -qs COHESION_LIQUID_BRIDGE '$T/style_contact_model_user.whitelist'"
 
 if [ "$FAILED" = 0 ]; then echo "check_install_into_liggghts.sh: all checks passed"

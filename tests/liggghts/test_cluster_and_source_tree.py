@@ -5,9 +5,16 @@
   play a job killed at the wall-time limit, a restart file cut short, the
   end of the run).
 - tools/install_into_liggghts.sh on a minimal tree with the files the script
-  looks at: what is installed, whitelisted and added to Makefile.user, that a
-  LIGGGHTS file is never overwritten, that a version other than 3.8 is
-  refused, and that --uninstall restores the tree exactly.
+  looks at: what is installed (among it source_tree_registration.cpp, which
+  registers the pair_style gran combinations with the package's pair loop)
+  and added to Makefile.user, that nothing is whitelisted (and an earlier
+  install's whitelist lines are removed), that a LIGGGHTS file is never
+  overwritten, that a version other than 3.8 is refused, and that
+  --uninstall restores the tree exactly.
+- src/source_tree_registration.cpp compiled (syntax only) against the
+  LIGGGHTS headers of the CMake build: it builds with a style_contact_model.h
+  without our combinations, and stops with its message when LIGGGHTS lists
+  one (LIGGGHTS would then register its own loop over the package's).
 - src/cmake/LIGGGHTS.cmake's version check on stand-in trees (3.8.0 accepted,
   3.7.0 refused with a clear message, the version found in the library
   string when there is no version file).
@@ -229,7 +236,9 @@ def test_install_and_uninstall(tmp_path, mode):
     assert not (src / "package_styles.cpp").exists()
     for name in ("fix_liquid_bridge.cpp", "fix_liquid_bridge.h", "compute_liquid_atom.h",
                  "compute_liquid_bridge_local.cpp", "cohesion_model_liquid_bridge.h",
-                 "liquid_bridge_contact.cpp", "capillary/willett.h", "capillary/bridge.h"):
+                 "liquid_bridge_contact.cpp", "capillary/willett.h", "capillary/bridge.h",
+                 # the pair loop and its registration for the source tree (static initialiser)
+                 "granular_pair_liquid.h", "liquid_gran_styles.h", "source_tree_registration.cpp"):
         assert filecmp.cmp(src / name, REPO / "src" / name, shallow=False), name
         assert (src / name).is_symlink() == (mode == "link")
     # each capillary source flat in src/ (LIGGGHTS compiles src/*.cpp), the headers in capillary/
@@ -246,19 +255,20 @@ def test_install_and_uninstall(tmp_path, mode):
         (src / "compute_liquid_bridge_local.h").read_text()
     assert any(l.startswith("COHESION_MODEL(COHESION_LIQUID_BRIDGE,liquid/bridge,")
                for l in (src / "cohesion_model_liquid_bridge.h").read_text().splitlines())
-    # 12 combinations whitelisted, the user's own line kept
-    lines = (src / "style_contact_model_user.whitelist").read_text().splitlines()
-    ours = [l for l in lines if "COHESION_LIQUID_BRIDGE" in l]
-    assert len(ours) == 12 and len(set(ours)) == 12 and "COHESION_SJKR" in lines[0]
-    assert "GRAN_MODEL(HERTZ, TANGENTIAL_HISTORY, COHESION_LIQUID_BRIDGE, ROLLING_OFF, SURFACE_DEFAULT)" in ours
+    # nothing whitelisted (source_tree_registration.cpp registers the combinations;
+    # a whitelisted one would be registered again by LIGGGHTS, with its own loop)
+    manifest = (src / ".liggghts-liquid-files").read_text().splitlines()
+    assert "source_tree_registration.cpp" in manifest and "liquid_gran_styles.h" in manifest
+    assert (src / "style_contact_model_user.whitelist").read_text() == \
+        "GRAN_MODEL(HERTZ, TANGENTIAL_HISTORY, COHESION_SJKR, ROLLING_OFF, SURFACE_DEFAULT)\n"
     # Eigen for the capillary library, in a Makefile.user made as make auto makes it
     user = (src / "MAKE" / "Makefile.user").read_text()
     assert user.startswith('USE_MPI = "ON"\n') and "LMP_INC += -iquote.. -I" in user
     # installing again replaces, never duplicates
     assert install(*args, tmp_path / "LIGGGHTS-PUBLIC").returncode == 0
-    lines = (src / "style_contact_model_user.whitelist").read_text().splitlines()
-    assert len([l for l in lines if "COHESION_LIQUID_BRIDGE" in l]) == 12
+    assert "COHESION_LIQUID_BRIDGE" not in (src / "style_contact_model_user.whitelist").read_text()
     assert (src / "MAKE" / "Makefile.user").read_text().count("liggghts-liquid (tools") == 1
+    assert (src / ".liggghts-liquid-files").read_text().splitlines() == manifest
     # uninstall: the tree as before (Makefile.user stays, without our block)
     run = install("--uninstall", tmp_path / "LIGGGHTS-PUBLIC")
     assert run.returncode == 0, run.stdout
@@ -266,6 +276,76 @@ def test_install_and_uninstall(tmp_path, mode):
     assert after.pop("MAKE/Makefile.user") == b'USE_MPI = "ON"\n'
     assert after == before
     assert not (src / "capillary").exists()
+
+
+EARLIER_INSTALL_LINES = "".join(
+    "GRAN_MODEL(%s, %s, COHESION_LIQUID_BRIDGE, %s, SURFACE_DEFAULT)\n" % (n, t, r)
+    for n in ("HOOKE", "HERTZ") for t in ("TANGENTIAL_HISTORY", "TANGENTIAL_NO_HISTORY")
+    for r in ("ROLLING_OFF", "ROLLING_EPSD2", "ROLLING_CDT"))
+
+
+@pytest.mark.parametrize("action", [[], ["--uninstall"]])
+def test_install_removes_the_whitelist_lines_of_an_earlier_install(tmp_path, action):
+    """Earlier versions of the script whitelisted the 12 combinations: with them LIGGGHTS
+    registers its own loop over the package's at every start-up. An install (or an
+    uninstall) removes exactly those lines; the user's own line stays."""
+    src = stand_in_tree(tmp_path / "L")
+    whitelist = src / "style_contact_model_user.whitelist"
+    user_line = whitelist.read_text()
+    whitelist.write_text(user_line + EARLIER_INSTALL_LINES)
+    run = install(*action, tmp_path / "L")
+    assert run.returncode == 0, run.stdout
+    assert whitelist.read_text() == user_line
+
+
+def test_install_warns_about_our_combinations_in_liggghts_whitelists(tmp_path):
+    """A combination of ours in LIGGGHTS' generated or examples whitelist (not the script's
+    to edit) is named at install time; the build would stop at the static_assert."""
+    src = stand_in_tree(tmp_path / "L")
+    (src / "style_contact_model_autoExamples.whitelist").write_text(EARLIER_INSTALL_LINES[:90] + "\n")
+    run = install(tmp_path / "L")
+    assert run.returncode == 0, run.stdout
+    assert "warning: %s lists combinations with COHESION_LIQUID_BRIDGE" % (
+        src / "style_contact_model_autoExamples.whitelist") in run.stdout
+    (src / "style_contact_model_autoExamples.whitelist").unlink()
+    assert "warning" not in install(tmp_path / "L").stdout
+
+
+def cmake_build_flags():
+    """The compile flags of the CMake build's style library (its LIGGGHTS headers and
+    generated model headers), or None without a build."""
+    exe = os.environ.get("LIQUID_EXE")
+    flags = Path(exe).parent / "src" / "CMakeFiles" / "liquid_styles.dir" / "flags.make" if exe else None
+    if not flags or not flags.is_file():
+        return None
+    words = {}
+    for line in flags.read_text().splitlines():
+        if " = " in line and not line.startswith("#"):
+            key, value = line.split(" = ", 1)
+            words[key.strip()] = value.split()
+    return words.get("CXX_DEFINES", []) + words.get("CXX_INCLUDES", []) + words.get("CXX_FLAGS", [])
+
+
+@pytest.mark.skipif(cmake_build_flags() is None or shutil.which("g++") is None,
+                    reason="needs the CMake build (LIQUID_EXE) and g++")
+@pytest.mark.parametrize("listed", [False, True])
+def test_source_tree_registration_compiles_and_refuses_listed_combinations(tmp_path, listed):
+    """source_tree_registration.cpp against LIGGGHTS' headers, with a stand-in for the
+    style_contact_model.h that Make.sh generates: LIGGGHTS' own combinations only, or one
+    of ours among them."""
+    style = tmp_path / "style_contact_model.h"
+    lines = "GRAN_MODEL(HERTZ, TANGENTIAL_HISTORY, COHESION_OFF, ROLLING_OFF, SURFACE_DEFAULT)\n"
+    if listed:
+        lines += "GRAN_MODEL(HOOKE, TANGENTIAL_HISTORY, COHESION_LIQUID_BRIDGE, ROLLING_CDT, SURFACE_DEFAULT)\n"
+    style.write_text(lines)
+    run = subprocess.run(["g++", "-fsyntax-only", "-isystem", str(tmp_path), *cmake_build_flags(),
+                          "-Werror", str(REPO / "src" / "source_tree_registration.cpp")],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+    if listed:
+        assert run.returncode != 0
+        assert "style_contact_model.h lists combinations with COHESION_LIQUID_BRIDGE" in run.stdout
+    else:
+        assert run.returncode == 0, run.stdout
 
 
 def test_install_never_overwrites_a_liggghts_file(tmp_path):
