@@ -10,7 +10,7 @@
 // LIGGGHTS 3.8 compiles one pair class per combination of contact models
 // (template GranStyle<normal, tangential, cohesion, rolling, surface>), so
 // a new cohesion model is usable with exactly the combinations registered:
-// register_gran_styles() in liquid_gran_styles.h. Fixes and computes go into Modify's style tables.
+// register_gran_styles() in granular_styles_liquid.h. Fixes and computes go into Modify's style tables.
 //
 // `clear` (Input::clear: lmp->destroy(); lmp->create(); lmp->post_create())
 // builds new style tables from LIGGGHTS' compiled-in lists, which do not
@@ -41,7 +41,7 @@
 #include "lammps.h"
 #include "modify.h"
 
-#include "liquid_gran_styles.h"
+#include "granular_styles_liquid.h"
 #include "package_styles.h"
 #include "private_access.h"
 
@@ -58,7 +58,7 @@ using namespace LIGGGHTS::ContactModels;
 const char* const kCohesionModel = "liquid/bridge";
 
 // The pair_style gran / fix wall/gran combinations of cohesion liquid/bridge,
-// with the package's pair loop: liquid_gran_styles.h, shared with the
+// with the package's pair loop: granular_styles_liquid.h, shared with the
 // source-tree build (source_tree_registration.cpp).
 void register_cohesion_model() {
   Factory::instance().addCohesionModel(kCohesionModel, COHESION_LIQUID_BRIDGE);

@@ -5,7 +5,7 @@
 // In a LIGGGHTS built from source, LIGGGHTS' generated style headers register
 // the package's fix, compute and cohesion-model styles. The pair_style gran /
 // fix wall/gran combinations of cohesion liquid/bridge are registered here
-// instead, with the package's pair loop (liquid_gran_styles.h, the same list
+// instead, with the package's pair loop (granular_styles_liquid.h, the same list
 // and registration as the CMake build):
 //
 // - LIGGGHTS registers the combinations it lists in style_contact_model.h
@@ -30,7 +30,7 @@
 // a static archive of LIGGGHTS (liblmp_*.a) would drop it, as nothing refers
 // to it (link it with --whole-archive).
 // doc/source_tree_build.md, "How the pair loop is registered".
-#include "liquid_gran_styles.h"
+#include "granular_styles_liquid.h"
 
 namespace {
 

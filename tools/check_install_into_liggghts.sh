@@ -56,7 +56,7 @@ check "style_cohesion_model.h includes cohesion_model_liquid_bridge.h" \
 n=$(grep -c 'COHESION_LIQUID_BRIDGE' "$T/style_contact_model.h" || true)
 check "style_contact_model.h has no combination with COHESION_LIQUID_BRIDGE (found $n)" \
   test "$n" -eq 0
-for f in source_tree_registration.cpp liquid_gran_styles.h granular_pair_liquid.h; do
+for f in source_tree_registration.cpp granular_styles_liquid.h granular_pair_liquid.h; do
   check "$f installed (the pair loop's registration)" test -f "$T/$f"
 done
 check "Makefile.user adds the include paths" grep -q '^LMP_INC += -iquote\.\.' "$T/MAKE/Makefile.user"

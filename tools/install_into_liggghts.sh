@@ -76,7 +76,7 @@ BEGIN_MARK="# >>> liggghts-liquid (tools/install_into_liggghts.sh) >>>"
 END_MARK="# <<< liggghts-liquid <<<"
 
 # The pair_style gran combinations of cohesion liquid/bridge are registered
-# by source_tree_registration.cpp (the list: src/liquid_gran_styles.h, shared
+# by source_tree_registration.cpp (the list: src/granular_styles_liquid.h, shared
 # with the CMake route) with the package's own pair loop. LIGGGHTS registers
 # the combinations of its whitelists in every LAMMPS constructor, over any
 # entry of the same hash code, so ours must not be in any whitelist (Make.sh

@@ -238,7 +238,7 @@ def test_install_and_uninstall(tmp_path, mode):
                  "compute_liquid_bridge_local.cpp", "cohesion_model_liquid_bridge.h",
                  "liquid_bridge_contact.cpp", "capillary/willett.h", "capillary/bridge.h",
                  # the pair loop and its registration for the source tree (static initialiser)
-                 "granular_pair_liquid.h", "liquid_gran_styles.h", "source_tree_registration.cpp"):
+                 "granular_pair_liquid.h", "granular_styles_liquid.h", "source_tree_registration.cpp"):
         assert filecmp.cmp(src / name, REPO / "src" / name, shallow=False), name
         assert (src / name).is_symlink() == (mode == "link")
     # each capillary source flat in src/ (LIGGGHTS compiles src/*.cpp), the headers in capillary/
@@ -258,7 +258,7 @@ def test_install_and_uninstall(tmp_path, mode):
     # nothing whitelisted (source_tree_registration.cpp registers the combinations;
     # a whitelisted one would be registered again by LIGGGHTS, with its own loop)
     manifest = (src / ".liggghts-liquid-files").read_text().splitlines()
-    assert "source_tree_registration.cpp" in manifest and "liquid_gran_styles.h" in manifest
+    assert "source_tree_registration.cpp" in manifest and "granular_styles_liquid.h" in manifest
     assert (src / "style_contact_model_user.whitelist").read_text() == \
         "GRAN_MODEL(HERTZ, TANGENTIAL_HISTORY, COHESION_SJKR, ROLLING_OFF, SURFACE_DEFAULT)\n"
     # Eigen for the capillary library, in a Makefile.user made as make auto makes it
