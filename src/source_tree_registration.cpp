@@ -30,7 +30,22 @@
 // a static archive of LIGGGHTS (liblmp_*.a) would drop it, as nothing refers
 // to it (link it with --whole-archive).
 // doc/source_tree_build.md, "How the pair loop is registered".
+
+// LIGGGHTS' makefiles include its headers with -I, not -isystem: without
+// this, instantiating its pair and wall loops (pair_gran_base.h,
+// fix_wall_gran_base.h) for the 12 combinations prints their memset
+// warnings, as lammps.cpp does for each of LIGGGHTS' own combinations, and
+// an unused variable of cohesion_model_easo_capillary_viscous.h. The CMake
+// build includes LIGGGHTS' headers as system headers, to the same effect.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wclass-memaccess"
+#pragma GCC diagnostic ignored "-Wunused-variable"
+#endif
 #include "granular_styles_liquid.h"
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 namespace {
 
