@@ -16,8 +16,9 @@
 //   before that would be replaced by LIGGGHTS' generic loop, and LIGGGHTS
 //   calls nothing of the package after it and before pair_style.
 // - So the combinations are NOT in LIGGGHTS' list (the install script no
-//   longer whitelists them; Make.sh leaves out every combination with this
-//   model by itself, see below) and are registered only here, once, before
+//   longer whitelists them; without a whitelist line Make.sh leaves out
+//   every combination with this model: its cut to 1200 of 3888 combinations
+//   keeps small model IDs only) and are registered only here, once, before
 //   main: LIGGGHTS never touches these entries, and the order of static
 //   initialisation across translation units does not matter (the factories
 //   are function-local statics, built on first use, whoever comes first).
