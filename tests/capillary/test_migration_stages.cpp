@@ -306,6 +306,26 @@ TEST(MigrationStages, ABridgeBeyondTheReachStops) {
   EXPECT_NO_THROW(stages.step(net.contacts, net.grains(), p));
 }
 
+// The rupture decision is gap >= s_c exactly: a bridge a tenth beyond s_c
+// ruptures, one 5 % short of it holds (BridgeLaw::ruptured's default).
+TEST(MigrationStages, ABridgeRupturesJustBeyondItsRuptureDistanceAndHoldsJustShort) {
+  SimpleLaw law(kGamma, kA, kSc);
+  capillary::SerialExchange exchange;
+  MigrationStages stages(law, exchange);
+  for (double factor : {1.1, 0.95}) {
+    Network net(R, {kO, at(kO, unit(1, 0, 0), 2 * R + factor * kSc)});
+    double* V = net.add(0, 1, 1e-11);
+    const capillary::MigrationCounts done = stages.step(net.contacts, net.grains(), params());
+    if (factor > 1.0) {
+      EXPECT_EQ(*V, 0.0) << factor;
+      EXPECT_EQ(done.ruptures, 1.0) << factor;
+    } else {
+      EXPECT_EQ(*V, 1e-11) << factor;
+      EXPECT_EQ(done.ruptures, 0.0) << factor;
+    }
+  }
+}
+
 // A reach sized for bridges up to V_max between grains of radius >= R_min
 // (Reach::sized_for) takes those bridges as in reach without their s_c;
 // larger bridges, or smaller grains, are checked.
