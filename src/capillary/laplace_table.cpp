@@ -846,11 +846,13 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
   if (!g.valid()) return 0.0;
   constexpr int kBottomRow = kVolumeMargin, kTopRow = kVolumeMargin + kVolumeNodes - 1;
   const double L_bottom = std::log(kMinVolume), L_top = std::log(kMaxVolume);
-  // f and dP/dL at L, or at grid row `row` (>= 0) whose L it is.
-  auto excess = [&](double L, int row, double* f, double* slope) {
+  // f and dP/dL at L, or at grid row `row` (>= 0) whose L it is; P itself
+  // in *P_at if given.
+  auto excess = [&](double L, int row, double* f, double* slope, double* P_at) {
     double P = 0.0;
     if (!(row >= 0 ? g.row_pressure(row, &P, slope) : g.pressure(L, &P, slope))) return false;
     *f = P - pressure;
+    if (P_at) *P_at = P;
     return true;
   };
   auto result = [&](double L, double dPdL) {
@@ -872,17 +874,20 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
   };
   const double margin = scan && scan->valid ? 1e-12 * std::max(std::fabs(scan->p_min), std::fabs(scan->p_max))
                                             : 0.0;
+  bool kept_cell = false;  // the scan starts at the kept root cell
   if (scan && scan->valid && (pressure < scan->p_min - margin || pressure > scan->p_max + margin)) {
     // Every row above scan->row lies on one side of this target and no cell
     // there turns: the scan from the top would pass them all. Start at it.
     start = scan->row - 1;
     hi = g.row_L(scan->row);
-    if (!excess(hi, scan->row, &f_hi, &d_hi)) return 0.0;  // (cannot happen: it held a bridge)
+    f_hi = scan->p_upper - pressure;  // (the row's P and slope, kept: the same bits)
+    d_hi = scan->slope_upper;
+    kept_cell = true;
     if (f_hi == 0.0) return result(hi, d_hi);
     record = false;  // (what the scan knows stays valid)
   } else {
     if (scan) scan->valid = false;
-    if (!excess(L_top, rows_cover_top ? kTopRow : -1, &f_hi, &d_hi))
+    if (!excess(L_top, rows_cover_top ? kTopRow : -1, &f_hi, &d_hi, nullptr))
       return 0.0;  // no bridge at this gap in the range
     if (f_hi == 0.0) return result(L_top, d_hi);
     p_min = p_max = f_hi + pressure;
@@ -904,6 +909,10 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
     return b;
   };
   double lo = 0.0, f_lo = 0.0, d_lo = 0.0;
+  // P and dP/dL of the row just evaluated, of the one above it, and of the
+  // root cell's lower row: what the scan keeps (VolumeScan)
+  double row_P = 0.0, row_slope = 0.0, upper_P = 0.0, upper_slope = 0.0;
+  double lower_P = 0.0, lower_slope = 0.0;
   bool bracketed = false;
   int bracket_row = -1;  // the lower row of the root cell, if a regular row
   for (int i = start; i >= kBottomRow - 1 && !bracketed; --i) {
@@ -912,16 +921,27 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
     bool last = i < kBottomRow;
     double L = last ? L_bottom : g.row_L(i);
     if (!last && L >= hi) continue;
-    if (!excess(L, last ? -1 : i, &f_lo, &d_lo)) {  // ruptured at L: the end lies above
+    bool exists = true;
+    if (kept_cell && i == start && !last) {  // the kept root cell's lower row
+      f_lo = scan->p_lower - pressure;
+      d_lo = scan->slope_lower;
+      row_P = scan->p_lower;
+    } else {
+      exists = excess(L, last ? -1 : i, &f_lo, &d_lo, &row_P);
+    }
+    row_slope = d_lo;
+    if (!exists) {  // ruptured at L: the end lies above
       L = rupture_volume(L, hi);
       last = true;
-      if (!excess(L, -1, &f_lo, &d_lo)) return 0.0;  // (s_max(L) > s: cannot happen)
+      if (!excess(L, -1, &f_lo, &d_lo, nullptr)) return 0.0;  // (s_max(L) > s: cannot happen)
     }
     if (f_lo == 0.0) return result(L, d_lo);
     if ((f_lo < 0.0) != (f_hi < 0.0)) {
       lo = L;
       bracketed = true;
       if (!last) bracket_row = i;
+      lower_P = row_P;
+      lower_slope = row_slope;
       break;
     }
     // Same sign at both ends, but P(L) turns inside the cell (the slopes
@@ -935,7 +955,7 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
       for (int it = 0; it < 60 && b - a > 1e-13 * std::fabs(b); ++it) {
         m = (a * db - b * da) / (db - da);
         if (!(m > a && m < b)) m = 0.5 * (a + b);
-        if (!excess(m, -1, &f_m, &d_m)) return 0.0;  // (cannot happen above L)
+        if (!excess(m, -1, &f_m, &d_m, nullptr)) return 0.0;  // (cannot happen above L)
         if ((f_m < 0.0) != (f_hi < 0.0)) break;  // crossed: bracket found
         if (d_m == 0.0) break;
         if ((d_m < 0.0) == (da < 0.0)) {
@@ -957,6 +977,8 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
         d_lo = d_m;
         bracketed = true;
         if (!last) bracket_row = i;
+        lower_P = row_P;  // (the row's own, not m's)
+        lower_slope = row_slope;
         break;
       }
       turn_above = true;  // a turn the next target may cross: no shortcut past it
@@ -965,6 +987,8 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
     hi = L;
     f_hi = f_lo;
     d_hi = d_lo;
+    upper_P = row_P;
+    upper_slope = row_slope;
     passed(f_hi);
   }
   if (!bracketed) return 0.0;
@@ -975,6 +999,10 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
     scan->row = bracket_row + 1;
     scan->p_min = p_min;
     scan->p_max = p_max;
+    scan->p_upper = upper_P;  // (row bracket_row + 1 was the loop's last row above)
+    scan->slope_upper = upper_slope;
+    scan->p_lower = lower_P;
+    scan->slope_lower = lower_slope;
   }
   // Root in [lo, hi] (f(lo), f(hi) of opposite signs): Newton from the
   // secant point, safeguarded by bisection; once a step is below 1e-8 in
@@ -983,7 +1011,7 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
   double L = (lo * f_hi - hi * f_lo) / (f_hi - f_lo), f = 0.0, d = 0.0;
   if (!(L > lo && L < hi)) L = 0.5 * (lo + hi);
   for (int it = 0; it < 100; ++it) {
-    if (!excess(L, -1, &f, &d)) return 0.0;  // (cannot happen above L_min)
+    if (!excess(L, -1, &f, &d, nullptr)) return 0.0;  // (cannot happen above L_min)
     if (f == 0.0) break;
     if ((f < 0.0) == lo_negative) lo = L; else hi = L;
     const double step = d != 0.0 ? f / d : 0.0;

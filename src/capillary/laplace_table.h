@@ -54,10 +54,15 @@ class LaplaceTable {
   /// the same gap (M1's root-find passes) with a target outside that range
   /// starts its scan at that cell: the same result, bit for bit, without
   /// the rows above. `valid` false: scan from the top (and fill it).
+  /// It also keeps the pressure and its L-slope at the root cell's two rows
+  /// (they depend on the gap only), so such a call evaluates the interpolant
+  /// only inside the cell.
   struct VolumeScan {
     bool valid = false;
     int row = 0;                 // the root cell's upper row
     double p_min = 0.0, p_max = 0.0;
+    double p_upper = 0.0, slope_upper = 0.0;  // P, dP/dL at row
+    double p_lower = 0.0, slope_lower = 0.0;  // ... at row - 1
   };
   double volume(const BridgeParams& p, double pressure, double separation,
                 double* dvolume_dpressure, VolumeScan* scan) const;
