@@ -31,7 +31,7 @@ struct LiquidBridgeSettings {
   std::string file_path;            // `file PATH N`: the vector every N steps
   int file_every = 0;
   bool lost_bridges_fatal = true;   // `lost_bridges error | warn`
-  bool reach_follows_bridges = true;  // `reach bridges | max_bridge_volume`
+  bool reach_follows_bridges = false;  // `reach bridges | max_bridge_volume` (default)
 
   /// One keyword of the table: its name and how many words follow it.
   struct Keyword {

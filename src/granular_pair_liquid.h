@@ -100,8 +100,8 @@ class LiquidGranularPair : private LAMMPS_NS::Pointers,
   ~LiquidGranularPair() override {
     if (report_stats_ && screen)  // LIQUID_PAIR_LOOP_STATS: for tests and benchmarks
       fprintf(screen, "liquid pair loop: %lld passes (%lld listing), %lld pairs of the lists, "
-                      "%lld visited\n", stats_.passes, stats_.listing_passes,
-              stats_.list_pairs, stats_.visited);
+                      "%lld visited (%lld in the passes between listings)\n", stats_.passes,
+              stats_.listing_passes, stats_.list_pairs, stats_.visited, stats_.visited_between);
   }
 
   int64_t hashcode() override { return cmodel_.hashcode(); }
@@ -172,6 +172,20 @@ class LiquidGranularPair : private LAMMPS_NS::Pointers,
     *flags |= kClosedDry;
   }
 
+  // A pair LIGGGHTS' loop has not touched since the list was built (no flag
+  // set: beyond the reach, in the list's skin shell) and whose history is
+  // zero. Until the next rebuild LIGGGHTS' loop would at most run its
+  // surfacesClose (if it comes within the reach), which keeps the history at
+  // zero and sets only the normal model's flag, which no model reads
+  // (LIGGGHTS' contact history copies a pair with a flag set, and a copy of
+  // zeros restores what a pair without one gets): it is dormant too.
+  static bool untouched(const int* flags, const double* history, int dnum) {
+    if (*flags != 0) return false;
+    for (int d = 0; d < dnum; ++d)
+      if (history[d] != 0.0) return false;
+    return true;
+  }
+
   void add_forces(LAMMPS_NS::PairGran* pg, int i, int j, int nlocal, bool newton_pair,
                   int addflag);
 
@@ -203,6 +217,8 @@ class LiquidGranularPair : private LAMMPS_NS::Pointers,
   long last_listed_ = 0;
   struct Stats {
     long long passes = 0, listing_passes = 0, list_pairs = 0, visited = 0;
+    long long built_pairs = 0;  // of the list as last built
+    long long visited_between = 0;  // in the passes after a listing one
   } stats_;
   bool report_stats_ = getenv("LIQUID_PAIR_LOOP_STATS") != nullptr;
 
@@ -268,13 +284,18 @@ void LiquidGranularPair<Model>::compute_force(LAMMPS_NS::PairGran* pg, int eflag
     force_cache->set_slot(-1);
     if (number_pairs && list_active) force_cache->begin_generation(last_listed_ + last_listed_ / 4);
   }
-  if (report_stats_) {
+  if (report_stats_) {  // (the pairs of the list as LIGGGHTS built it)
     ++stats_.passes;
     if (list_active) ++stats_.listing_passes;
+    long long listed = 0, visited = 0;
     for (int ii = 0; ii < list->inum; ++ii) {
-      stats_.list_pairs += list->numneigh[list->ilist[ii]];
-      stats_.visited += use_active ? active_.count(ii) : list->numneigh[list->ilist[ii]];
+      listed += list->numneigh[list->ilist[ii]];
+      visited += use_active ? active_.count(ii) : list->numneigh[list->ilist[ii]];
     }
+    if (!use_active) stats_.built_pairs = listed;  // (before the listing pass drops any)
+    stats_.list_pairs += stats_.built_pairs;
+    stats_.visited += visited;
+    if (use_active) stats_.visited_between += visited;
   }
 
   SurfacesIntersectData& sidata = sidata_;
@@ -292,7 +313,8 @@ void LiquidGranularPair<Model>::compute_force(LAMMPS_NS::PairGran* pg, int eflag
     const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
     int* const flags_i = first_flags ? first_flags[i] : nullptr;
     double* const history_i = first_history ? first_history[i] : nullptr;
-    const int* const jlist = list->firstneigh[i];
+    int* const jlist = list->firstneigh[i];
+    int kept = 0;  // (listing pass) the pairs kept so far in i's list
     const int* const slots = use_active ? active_.slots(ii) : nullptr;
     const int npairs = use_active ? active_.count(ii) : list->numneigh[i];
     sidata.i = i;
@@ -306,19 +328,36 @@ void LiquidGranularPair<Model>::compute_force(LAMMPS_NS::PairGran* pg, int eflag
       int* const flags = flags_i ? &flags_i[jj] : nullptr;
       double* const history = history_i ? &history_i[dnum * jj] : nullptr;
       if (number_pairs) force_cache->set_slot(use_active ? active_.first(ii) + k : active_.size());
-      // (after the pair's visit) lists it for the next passes unless dormant
+      // (after the pair's visit) lists it for the next passes unless dormant;
+      // a dormant pair leaves the neighbour list until its next rebuild (the
+      // kept pairs move up in their order, history and flags with them)
       auto list_unless_dormant = [&]() {
         if (!list_active) return;
         const double far = radi + radj + dormant_gap;
-        if (*flags != closed_and_dry() || rsq <= far * far) active_.add(jj);
+        if (rsq > far * far && (*flags == closed_and_dry() || untouched(flags, history, dnum)))
+          return;
+        if (kept != jj) {
+          jlist[kept] = jlist[jj];
+          flags_i[kept] = flags_i[jj];
+          for (int d = 0; d < dnum; ++d) history_i[dnum * kept + d] = history_i[dnum * jj + d];
+        }
+        active_.add(kept++);
       };
-      if (fast_path && flags && *flags == closed_and_dry()) {
+      if (fast_path) {
         const double radsum = radi + radj;
-        if (rsq >= radsum * radsum) {
+        if (flags && *flags == closed_and_dry()) {
+          if (rsq >= radsum * radsum) {
+            list_unless_dormant();
+            continue;
+          }
+          *flags &= ~kClosedDry;  // touching again
+        } else if (rsq >= radsum * radsum && rsq >= reach_sq * radsum * radsum) {
+          // Beyond the reach (the list's skin shell): LIGGGHTS' loop calls no
+          // sub-model for such a pair, so neither does this one, and it skips
+          // the pair's set-up too (issue 25).
           list_unless_dormant();
           continue;
         }
-        *flags &= ~kClosedDry;  // touching again
       }
       if (multicontact) {  // the surfaces' own radii per contact
         LAMMPS_NS::FixContactPropertyAtom* mc = pg->fix_store_multicontact_delta();
@@ -384,7 +423,10 @@ void LiquidGranularPair<Model>::compute_force(LAMMPS_NS::PairGran* pg, int eflag
       if (sidata.has_force_update) add_forces(pg, i, j, nlocal, newton_pair, addflag);
       list_unless_dormant();
     }
-    if (list_active) active_.end_atom();
+    if (list_active) {
+      list->numneigh[i] = kept;
+      active_.end_atom();
+    }
   }
   if (list_active) last_listed_ = active_.size();
   if (force_cache) force_cache->set_slot(-1);

@@ -46,14 +46,14 @@ TEST(FixSettings, Defaults) {
   EXPECT_EQ(s.suction_every, 10);
   EXPECT_EQ(s.file_every, 0);
   EXPECT_TRUE(s.lost_bridges_fatal);
-  EXPECT_TRUE(s.reach_follows_bridges);
+  EXPECT_FALSE(s.reach_follows_bridges);  // reach max_bridge_volume
 }
 
 TEST(FixSettings, Values) {
   LiquidBridgeSettings s;
   s.parse(words("model suction initial_volume 2e-11 formation_volume 1e-12 max_bridge_volume 1e-10 "
                 "every 1e3 insert_liquid_content 0.02 file out.txt 50 walls hydrophobic "
-                "lost_bridges warn reach max_bridge_volume"));
+                "lost_bridges warn reach bridges"));
   EXPECT_EQ(s.model, LiquidBridgeSettings::Model::Suction);
   EXPECT_EQ(s.initial_volume, 2e-11);
   EXPECT_EQ(s.formation_volume, 1e-12);
@@ -63,7 +63,7 @@ TEST(FixSettings, Values) {
   EXPECT_EQ(s.file_path, "out.txt");
   EXPECT_EQ(s.file_every, 50);
   EXPECT_FALSE(s.lost_bridges_fatal);
-  EXPECT_FALSE(s.reach_follows_bridges);
+  EXPECT_TRUE(s.reach_follows_bridges);
 }
 
 TEST(FixSettings, EveryWarnsOnlyWhenGivenWithMigration) {

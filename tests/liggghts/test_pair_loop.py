@@ -40,11 +40,12 @@ def run_with(loop, nprocs, workdir, **variables):
 
 def loop_stats(run):
     """The loop's counters (LIQUID_PAIR_LOOP_STATS): passes, listing passes,
-    pairs in the lists, pairs visited, summed over the ranks."""
-    totals = [0, 0, 0, 0]
+    pairs in the lists as built, pairs visited, pairs visited in the passes
+    between listing ones, summed over the ranks."""
+    totals = [0, 0, 0, 0, 0]
     for line in run.output.splitlines():
         m = re.match(r"liquid pair loop: (\d+) passes \((\d+) listing\), (\d+) pairs of the "
-                     r"lists, (\d+) visited", line.strip())
+                     r"lists, (\d+) visited \((\d+) in the passes between listings\)", line.strip())
         if m:
             totals = [t + int(v) for t, v in zip(totals, m.groups())]
     return totals
@@ -95,7 +96,7 @@ def test_own_loop_visits_only_pairs_that_can_act(nprocs, tmp_path, monkeypatch):
     LIGGGHTS' loop (the test above); here: the saving happens."""
     monkeypatch.setenv("LIQUID_PAIR_LOOP_STATS", "1")
     run = run_with(None, nprocs, tmp_path / "ours")
-    passes, listing, list_pairs, visited = loop_stats(run)
+    passes, listing, list_pairs, visited, _ = loop_stats(run)
     builds = [int(m) for m in re.findall(r"Neighbor list builds = (\d+)", run.output)]
     assert passes >= SHEAR["nsteps"] * nprocs
     assert 0 < listing < passes / 20, "one listing pass per rebuild"
@@ -114,25 +115,23 @@ def reach_stats(run):
     return float(m.group(1)), float(m.group(2)), int(m.group(3))
 
 
-def neighbours_per_atom(run):
-    return float(re.findall(r"Ave neighs/atom = ([0-9.eE+-]+)", run.output)[-1])
-
-
 def bridge_snapshots(path):
     return [(step, sorted(map(tuple, rows))) for step, rows in read_local_dump(path)]
 
 
 @pytest.mark.parametrize("nprocs", [1, 2])
 def test_reach_following_the_bridges_changes_no_result(nprocs, tmp_path, monkeypatch):
-    """`reach bridges` (the default: the neighbour lists reach the bridges
-    present, with a margin) against `reach max_bridge_volume` on the sheared
+    """`reach bridges` (the neighbour lists reach the bridges present, with
+    a margin) against `reach max_bridge_volume` (the default) on the sheared
     wet packing, with a max_bridge_volume far above the bridges: the lists
     lose the farther pairs, which keeps the others in their order, so every
-    row and bridge is the same bit for bit."""
+    row and bridge is the same bit for bit (here: with primitive walls;
+    LIGGGHTS' mesh walls read the same factor, doc/fix_liquid_bridge.md)."""
     monkeypatch.setenv("LIQUID_FIX_STATS", "1")
+    monkeypatch.setenv("LIQUID_PAIR_LOOP_STATS", "1")
     extra = "max_bridge_volume 3e-10"
-    follows = run_with(None, nprocs, tmp_path / "bridges", fix_extra=extra)
-    fixed = run_with(None, nprocs, tmp_path / "fixed", fix_extra=extra + " reach max_bridge_volume")
+    follows = run_with(None, nprocs, tmp_path / "bridges", fix_extra=extra + " reach bridges")
+    fixed = run_with(None, nprocs, tmp_path / "fixed", fix_extra=extra)
     assert physics_rows(follows) == physics_rows(fixed)
     assert follows.last("f_liquid[5]") > 50, "the comparison needs ruptures"
     a = bridge_snapshots(tmp_path / "bridges" / "bridges.dump")
@@ -141,7 +140,10 @@ def test_reach_following_the_bridges_changes_no_result(nprocs, tmp_path, monkeyp
     factor, limit, _ = reach_stats(follows)
     assert reach_stats(fixed)[0] == limit  # the fixed reach is the limit
     assert factor < 1.0 + 0.8 * (limit - 1.0), (factor, limit)
-    assert neighbours_per_atom(follows) < 0.7 * neighbours_per_atom(fixed)
+    # LIGGGHTS builds shorter lists; the pair loop keeps the same pairs of
+    # either (the dormant ones leave the list at its first pass)
+    assert loop_stats(follows)[2] < 0.7 * loop_stats(fixed)[2]
+    assert loop_stats(follows)[4] == loop_stats(fixed)[4]
 
 
 @pytest.mark.parametrize("nprocs", [1, 2])
