@@ -121,7 +121,7 @@ TEST(FixSettings, TheDocTableNamesEveryKeyword) {
   // Every keyword with a default says it there.
   for (const char* k : {"model migration", "mu 0", "every 10", "walls hydrophobic",
                         "lost_bridges error", "formation_volume", "max_bridge_volume",
-                        "reach bridges"})
+                        "reach max_bridge_volume"})
     EXPECT_NE(defaults.find(k), std::string::npos) << k;
   LiquidBridgeSettings s;
   s.parse(words("liquid_content 0.01"));
