@@ -310,6 +310,7 @@ void FixLiquidBridge::write_output_if_due() {
 void FixLiquidBridge::connect(const liquid::LiquidBridgeContact* contact, int volume_offset,
                               liquid::StepContacts* pair_contacts) {
   contact_ = contact;
+  reach_.set_contact(contact);
   access_.connect(volume_offset, pair_contacts, groupbit);
 }
 
@@ -354,31 +355,15 @@ double FixLiquidBridge::required_contact_distance_factor() {
                                                 solid, ngrains, settings_.insert_film,
                                                 settings_.insert_content, rmax);
   if (vmax <= 0.0) return 1.0;
-  theta_max_ = 0.0;
+  double theta_max = 0.0;
   for (int t = 1; t <= atom->ntypes; ++t)
     for (int u = 1; u <= atom->ntypes; ++u)
-      theta_max_ = std::max(theta_max_, contact_->contact_angle(t, u));
-  rmin_ = rmin;
-  rmax_ = rmax;
-  covered_gap_factor_ = gap_factor_for(vmax);
-  return 1.0 + covered_gap_factor_;
-}
-
-// The reach (contact_distance_factor - 1) for bridges up to `volume`. The
-// largest s_c is reached between the smallest grains: Lian's s_c does not
-// depend on R, Willett's (V^(1/3) + 0.1 V^(2/3) / R) falls as R grows; and
-// the reach is a factor on R_i + R_j, smallest for them too. LIGGGHTS keeps
-// a pair's history at a neighbour-list rebuild only while its gap is inside
-// the reach, and a bridge may have stretched by up to a skin since this fix
-// last looked at it: a margin of one skin.
-double FixLiquidBridge::gap_factor_for(double volume) const {
-  const capillary::BridgeParams p{rmin_, rmin_, theta_max_, contact_->surface_tension()};
-  const double s_c = capillary::rupture_distance(contact_->rupture_law(), p, volume);
-  return capillary::required_reach_factor(s_c, neighbor->skin, rmin_);
+      theta_max = std::max(theta_max, contact_->contact_angle(t, u));
+  return reach_.size_for(vmax, rmin, rmax, theta_max, neighbor->skin);
 }
 
 void FixLiquidBridge::note_reach_floor(double contact_distance_factor) {
-  if (contact_distance_factor != reach_set_) reach_floor_ = contact_distance_factor;
+  reach_.note_floor(contact_distance_factor);
 }
 
 // `reach bridges`: the neighbour lists built from now on reach bridges up to
@@ -388,13 +373,7 @@ void FixLiquidBridge::note_reach_floor(double contact_distance_factor) {
 // it at every pass; leaving out pairs farther apart keeps the others in
 // their order, so the forces are summed in the same order.
 void FixLiquidBridge::set_working_reach(double volume) {
-  const double vmax = settings_.max_bridge_volume;
-  reach_volume_ = std::min(volume, vmax);
-  reach_gap_factor_ = reach_volume_ < vmax ? gap_factor_for(reach_volume_) : covered_gap_factor_;
-  const double factor =
-      std::min(std::max(reach_floor_, 1.0 + reach_gap_factor_), limit_factor_);
-  neighbor->contactDistanceFactor = factor;
-  reach_set_ = factor;
+  neighbor->contactDistanceFactor = reach_.working_factor(volume, settings_.max_bridge_volume);
 }
 
 // A bridge outgrew the working reach (the stages found it, all ranks agree
@@ -403,10 +382,8 @@ void FixLiquidBridge::set_working_reach(double volume) {
 // step), and the next rebuild builds with the new one.
 void FixLiquidBridge::widen_reach(double outgrown_volume) {
   if (outgrown_volume <= 0.0) return;
-  const double v = capillary::working_reach_volume(outgrown_volume, settings_.formation_volume,
-                                                   settings_.max_bridge_volume);
-  set_working_reach(std::max(v, reach_volume_));
-  ++reach_widenings_;
+  neighbor->contactDistanceFactor = reach_.widened_factor(
+      outgrown_volume, settings_.formation_volume, settings_.max_bridge_volume);
 }
 
 // Checks at every init (run, minimize), before the tables are built.
@@ -448,16 +425,14 @@ void FixLiquidBridge::init() {
   access_.attach(lmp, pair_);
   check_history_layout();
   exchange_.set_images(liquid::find_ghost_image_provider(modify));
-  if (neighbor->contactDistanceFactor < 1.0 + covered_gap_factor_ * (1.0 - 1e-12))
+  if (neighbor->contactDistanceFactor < 1.0 + reach_.covered_gap_factor() * (1.0 - 1e-12))
     error->fix_error(FLERR, this, "neighbor contact_distance_factor too small for "
                                   "max_bridge_volume (internal: cohesion model did not "
                                   "register it)");
   // the ghost cutoff (Neighbor::init, after this) is sized for this factor:
   // the working reach may grow up to it during the run
-  limit_factor_ = neighbor->contactDistanceFactor;
-  reach_volume_ = 0.0;
-  reach_widenings_ = 0;
-  contact_->prepare_tables(rmin_, rmax_);
+  reach_.start_run(neighbor->contactDistanceFactor);
+  contact_->prepare_tables(reach_.rmin(), reach_.rmax());
   table_nodes_at_init_ = built_table_nodes();
   check_contacts_ = getenv("LIQUID_FIX_CHECK_CONTACTS") != nullptr;
   if (settings_.model == Model::Suction && contact_->force_law() == capillary::ForceLaw::Off &&
@@ -514,9 +489,9 @@ void FixLiquidBridge::post_run() {
             check_contacts_ ? " (every pair loop's list checked against a pass)" : "");
     fprintf(screen, "fix liquid/bridge: reach: contact_distance_factor %.6g (for bridges up to "
             "%g m^3; at most %.6g, for max_bridge_volume %g m^3), widened %ld times\n",
-            neighbor->contactDistanceFactor, reach_volume_ > 0.0 ? reach_volume_ :
-            settings_.max_bridge_volume, limit_factor_, settings_.max_bridge_volume,
-            reach_widenings_);
+            neighbor->contactDistanceFactor, reach_.volume() > 0.0 ? reach_.volume() :
+            settings_.max_bridge_volume, reach_.limit(), settings_.max_bridge_volume,
+            reach_.widenings());
   }
   if (!ledger_.initialized || !pair_) {
     access_.history_left_list();
@@ -616,22 +591,9 @@ capillary::Grains FixLiquidBridge::grains() {
   return g;
 }
 
-// The reach was sized (required_contact_distance_factor) for bridges up to
-// max_bridge_volume between the smallest grains at the largest contact
-// angle: within those bounds the stages need not compute s_c to know a
-// bridge is in reach.
 capillary::Reach FixLiquidBridge::reach() const {
-  capillary::Reach r;
-  r.factor = neighbor->contactDistanceFactor - 1.0;
-  r.skin = neighbor->skin;
-  const bool working = reach_volume_ > 0.0;
-  if (working) r.limit = limit_factor_ - 1.0;  // it may widen up to there
-  const double sized_gap = working ? reach_gap_factor_ : covered_gap_factor_;
-  if (sized_gap > 0.0 && r.factor >= sized_gap * (1.0 - 1e-12) && rmin_ > 0.0) {
-    r.sized_volume = working ? reach_volume_ : settings_.max_bridge_volume;
-    r.sized_radius = rmin_;
-  }
-  return r;
+  return reach_.reach(neighbor->contactDistanceFactor, neighbor->skin,
+                      settings_.max_bridge_volume);
 }
 
 void FixLiquidBridge::collect_step_contacts() {

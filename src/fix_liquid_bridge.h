@@ -42,6 +42,7 @@ FixStyle(liquid/bridge,FixLiquidBridge)
 #include "liquid_bridge_law.h"
 #include "liquid_contact_access.h"
 #include "liquid_exchange.h"
+#include "liquid_neighbour_reach.h"
 #include "liquid_output_file.h"
 #include "step_contacts.h"
 
@@ -119,19 +120,7 @@ class FixLiquidBridge : public Fix {
   // --- connection to the pair style ---
   const liquid::LiquidBridgeContact* contact_ = nullptr;
   class PairGran* pair_ = nullptr;
-  double covered_gap_factor_ = 0.0;  // contact_distance_factor - 1
-  double rmin_ = 0.0, rmax_ = 0.0;   // grain radii seen at the last init
-  double theta_max_ = 0.0;           // largest contact angle in use [rad]
-  // The working reach (`reach bridges`, doc/fix_liquid_bridge.md,
-  // "Neighbour list"): sized for bridges up to reach_volume_ (0: the reach
-  // is max_bridge_volume's), between reach_floor_ and limit_factor_ (the
-  // factor at init, which the ghost cutoff was sized for).
-  double reach_volume_ = 0.0;
-  double reach_gap_factor_ = 0.0;    // contact_distance_factor - 1 for reach_volume_
-  double reach_floor_ = 1.0;
-  double reach_set_ = -1.0;          // the factor this fix set last
-  double limit_factor_ = 1.0;
-  long reach_widenings_ = 0;         // in this run (LIQUID_FIX_STATS)
+  liquid::NeighbourReach reach_;  // the pair loop's reach (`reach`, "Neighbour list")
 
   // --- per atom (owned + ghost) ---
   // The film; a grain created after the start carries kPendingFilm until
@@ -179,7 +168,6 @@ class FixLiquidBridge : public Fix {
   void collect_step_contacts();
   capillary::Grains grains();
   capillary::Reach reach() const;
-  double gap_factor_for(double volume) const;
   void set_working_reach(double volume);
   void widen_reach(double outgrown_volume);
   void report_lost_bridges(double lost_now);

@@ -75,6 +75,7 @@ LW = "src/liquid_bridge_law.h"
 SC = "src/step_contacts.h"
 PAIR_LOOP = ("pytest", "test_pair_loop.py", "bit_for_bit and hertz_history and 1")
 WF_REBUILD = ("pytest", "test_workflows.py", "dropped_by_a_rebuild_is_counted")
+PAIR_LOOP_RUNS = ("pytest", "test_pair_loop.py", "across_runs")
 REACH = ("pytest", "test_pair_loop.py", "reach")
 
 # (name, file, old, new, tests): what it breaks is in the name.
@@ -197,7 +198,12 @@ MUTATIONS = [
       "    cmodel_.connectToProperties(force->registry);\n    active_.invalidate();\n"),
      ("skip_dormant && active_.valid_for",
       "    cmodel_.connectToProperties(force->registry);\n"),
-     [WF_REBUILD, PAIR_LOOP]),
+     [WF_REBUILD, PAIR_LOOP_RUNS]),
+    # dormant pairs leave the neighbour list: the kept pairs move up with
+    # their history (a pair would otherwise take another's)
+    ("pair_loop_compaction_leaves_history_behind", PL,
+     "          for (int d = 0; d < dnum; ++d) history_i[dnum * kept + d] = history_i[dnum * jj + d];\n",
+     "", [PAIR_LOOP]),
     # the reach that follows the bridges (fix liquid/bridge `reach bridges`)
     ("reach_never_widens", FX,
      "  if (outgrown_volume <= 0.0) return;\n", "  return;\n",

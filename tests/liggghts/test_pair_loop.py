@@ -73,15 +73,19 @@ def test_own_loop_is_liggghts_loop_bit_for_bit(name, nprocs, tmp_path):
     assert len(a[-1][1]) > 100
 
 
+@pytest.mark.parametrize("nfirst", [10, -1])
 @pytest.mark.parametrize("nprocs", [1, 2])
-def test_own_loop_is_liggghts_loop_across_runs(nprocs, tmp_path):
+def test_own_loop_is_liggghts_loop_across_runs(nprocs, nfirst, tmp_path):
     """A second run after a first one whose only neighbour-list build was
     its setup's: LIGGGHTS sets neighbor->ncalls back to 0 after each run's
     setup build, so the pairs listed in the first run must not pass for the
     second run's (the stale slots broke the circular deck's pre-shear: mass
-    ruptures, the liquid balance at 1e-4, bridges lost at a rebuild)."""
-    ours = run_with(None, nprocs, tmp_path / "ours", nfirst=10)
-    theirs = run_with("liggghts", nprocs, tmp_path / "liggghts", nfirst=10)
+    ruptures, the liquid balance at 1e-4, bridges lost at a rebuild). With
+    nfirst -1 the first run is a `run 0`: the second run's setup builds the
+    list again at the same timestep, into the full list the first run's
+    listing pass had shortened."""
+    ours = run_with(None, nprocs, tmp_path / "ours", nfirst=nfirst)
+    theirs = run_with("liggghts", nprocs, tmp_path / "liggghts", nfirst=nfirst)
     builds = [int(m) for m in re.findall(r"Neighbor list builds = (\d+)", ours.output)]
     assert builds[0] == 0, "the first run must rebuild only at its setup"
     assert physics_rows(ours) == physics_rows(theirs)
