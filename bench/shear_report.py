@@ -262,8 +262,9 @@ def section(rows, label, load_start, exe_note, command):
               "same repetition. kB/grain: LIGGGHTS' \"Memory usage per processor\" over the grains per rank; "
               "bytes/grain over dry: the same difference to dry's (what the model adds per grain). "
               "RSS: the largest resident set of a rank (/usr/bin/time). "
-              "Neighbours/grain: LIGGGHTS' \"Ave neighs/atom\" (with `newton off` a pair across ranks counts "
-              "on both). Bridges/grain: liquid bridges at the end over all grains."]
+              "Neighbours/grain: LIGGGHTS' \"Ave neighs/atom\" at the end (with `newton off` a pair across "
+              "ranks counts on both; with the package's pair loop, the pairs it kept in the list, not "
+              "those LIGGGHTS built). Bridges/grain: liquid bridges at the end over all grains."]
     for deck in decks:
         lines += ["", f"### {DECK_NAMES.get(deck, deck + ' deck')}", "",
                   table([r for r in rows if r["deck"] == deck])]
