@@ -61,9 +61,10 @@
 namespace liquid {
 
 /// The pairs of a neighbour list that the pair loop visits until the next
-/// rebuild (their slots jj in each grain's list), listed by the first pass
-/// after the rebuild; the rest are dormant (LiquidGranularPair). `build`:
-/// the timestep of the list's build.
+/// rebuild, counted by the first pass after the rebuild, which keeps only
+/// them in the list, at its front (the rest are dormant, LiquidGranularPair):
+/// grain ii's are the first count(ii) of its list, numbered from first(ii)
+/// on for the force cache. `build`: the timestep of the list's build.
 class LiquidActivePairs {
  public:
   bool valid_for(const LAMMPS_NS::NeighList* list, LAMMPS_NS::bigint build) const {
@@ -73,22 +74,20 @@ class LiquidActivePairs {
     list_ = list;
     build_ = build;
     first_.assign(1, 0);
-    slots_.clear();
-    if (slots_.capacity() == 0) slots_.reserve(64);  // (slots() never offsets a null pointer)
+    size_ = 0;
   }
-  void add(int jj) { slots_.push_back(jj); }
-  void end_atom() { first_.push_back(static_cast<int>(slots_.size())); }
+  void add() { ++size_; }
+  void end_atom() { first_.push_back(static_cast<int>(size_)); }
   void invalidate() { list_ = nullptr; }
-  long size() const { return static_cast<long>(slots_.size()); }
+  long size() const { return size_; }
   long first(int ii) const { return first_[ii]; }
-  const int* slots(int ii) const { return slots_.data() + first_[ii]; }
   int count(int ii) const { return first_[ii + 1] - first_[ii]; }
 
  private:
   const LAMMPS_NS::NeighList* list_ = nullptr;
   LAMMPS_NS::bigint build_ = -1;
-  std::vector<int> first_;  // per ii: where its slots start
-  std::vector<int> slots_;
+  std::vector<int> first_;  // per ii: the number of the pairs kept before its own
+  long size_ = 0;
 };
 
 template <typename Model>
@@ -124,7 +123,7 @@ class LiquidGranularPair : private LAMMPS_NS::Pointers,
   // run's setup rebuilds the neighbour list and LIGGGHTS then sets
   // neighbor->ncalls back to 0 (Verlet::setup), so a list made in the last
   // run, whose only build was its setup's, would pass for the new one
-  // (valid_for: same list, same count, same inum) with stale slots.
+  // (valid_for: same list, same count, same inum) with stale counts.
   void init_granular() override {
     cmodel_.connectToProperties(force->registry);
     active_.invalidate();
@@ -315,12 +314,11 @@ void LiquidGranularPair<Model>::compute_force(LAMMPS_NS::PairGran* pg, int eflag
     double* const history_i = first_history ? first_history[i] : nullptr;
     int* const jlist = list->firstneigh[i];
     int kept = 0;  // (listing pass) the pairs kept so far in i's list
-    const int* const slots = use_active ? active_.slots(ii) : nullptr;
     const int npairs = use_active ? active_.count(ii) : list->numneigh[i];
     sidata.i = i;
     sidata.radi = radius[i];
     for (int k = 0; k < npairs; ++k) {
-      const int jj = use_active ? slots[k] : k;
+      const int jj = k;  // (in the later passes the kept pairs are the list's first)
       const int j = jlist[jj] & NEIGHMASK;
       const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
       const double rsq = dx * dx + dy * dy + dz * dz;
@@ -341,7 +339,8 @@ void LiquidGranularPair<Model>::compute_force(LAMMPS_NS::PairGran* pg, int eflag
           flags_i[kept] = flags_i[jj];
           for (int d = 0; d < dnum; ++d) history_i[dnum * kept + d] = history_i[dnum * jj + d];
         }
-        active_.add(kept++);
+        ++kept;
+        active_.add();
       };
       if (fast_path) {
         const double radsum = radi + radj;
