@@ -366,6 +366,22 @@ void FixLiquidBridge::note_reach_floor(double contact_distance_factor) {
   reach_.note_floor(contact_distance_factor);
 }
 
+// `reach auto`: LIGGGHTS' granular walls (fix wall/gran, mesh and primitive)
+// treat a grain closer to a wall than (contact_distance_factor - 1) R as near
+// it (contact history, surfacesClose), and compute pair/gran/local lists the
+// pairs within that factor: with any of them the working reach would change
+// what they do, so the reach stays at max_bridge_volume's.
+bool FixLiquidBridge::contact_distance_read_elsewhere() const {
+  for (int f = 0; f < modify->nfix; ++f)
+    if (modify->fix[f] && strncmp(modify->fix[f]->style, "wall/gran", 9) == 0) return true;
+  for (int c = 0; c < modify->ncompute; ++c) {
+    const char* style = modify->compute[c]->style;
+    if (strcmp(style, "pair/gran/local") == 0 || strcmp(style, "wall/gran/local") == 0)
+      return true;
+  }
+  return false;
+}
+
 // `reach bridges`: the neighbour lists built from now on reach bridges up to
 // `volume` (never below the deck's own factor, never beyond the one the
 // ghost cutoff was sized for at init). LIGGGHTS builds its lists with
@@ -432,6 +448,9 @@ void FixLiquidBridge::init() {
   // the ghost cutoff (Neighbor::init, after this) is sized for this factor:
   // the working reach may grow up to it during the run
   reach_.start_run(neighbor->contactDistanceFactor);
+  using ReachMode = liquid::LiquidBridgeSettings::ReachMode;
+  reach_follows_bridges_ = settings_.reach_mode == ReachMode::Bridges ||
+                           (settings_.reach_mode == ReachMode::Auto && !contact_distance_read_elsewhere());
   contact_->prepare_tables(reach_.rmin(), reach_.rmax());
   table_nodes_at_init_ = built_table_nodes();
   check_contacts_ = getenv("LIQUID_FIX_CHECK_CONTACTS") != nullptr;
@@ -466,7 +485,7 @@ void FixLiquidBridge::setup(int) {
   run_stage([&] {
     grains();  // (sets the law's per-atom arrays)
     const double largest = bookkeeping_.check_bridges_in_reach(law_, reach());
-    if (settings_.reach_follows_bridges)  // from the first rebuild on
+    if (reach_follows_bridges_)  // from the first rebuild on
       set_working_reach(capillary::working_reach_volume(largest, settings_.formation_volume,
                                                         settings_.max_bridge_volume));
   });
@@ -492,6 +511,11 @@ void FixLiquidBridge::post_run() {
             neighbor->contactDistanceFactor, reach_.volume() > 0.0 ? reach_.volume() :
             settings_.max_bridge_volume, reach_.limit(), settings_.max_bridge_volume,
             reach_.widenings());
+    using ReachMode = liquid::LiquidBridgeSettings::ReachMode;
+    const ReachMode mode = settings_.reach_mode;
+    fprintf(screen, "fix liquid/bridge: reach %s: %s\n",
+            mode == ReachMode::Auto ? "auto" : mode == ReachMode::Bridges ? "bridges" : "max_bridge_volume",
+            reach_follows_bridges_ ? "follows the bridges" : "max_bridge_volume's throughout");
   }
   if (!ledger_.initialized || !pair_) {
     access_.history_left_list();

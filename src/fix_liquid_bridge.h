@@ -141,6 +141,7 @@ class FixLiquidBridge : public Fix {
   bool rebuild_pending_ = false;   // pre_exchange saw a rebuild; reconcile at post_force
   bool pair_list_usable_ = false;  // no volume changed since the pair loop (post_force)
   bool check_contacts_ = false;    // LIQUID_FIX_CHECK_CONTACTS: compare both lists
+  bool reach_follows_bridges_ = false;  // `reach`, resolved at every init
   int table_nodes_at_init_ = 0;    // Young-Laplace nodes built by init (LIQUID_FIX_STATS)
 
   liquid::OutputFile output_;      // `file PATH N`
@@ -168,6 +169,7 @@ class FixLiquidBridge : public Fix {
   void collect_step_contacts();
   capillary::Grains grains();
   capillary::Reach reach() const;
+  bool contact_distance_read_elsewhere() const;
   void set_working_reach(double volume);
   void widen_reach(double outgrown_volume);
   void report_lost_bridges(double lost_now);

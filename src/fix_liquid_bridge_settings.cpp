@@ -106,9 +106,11 @@ std::vector<std::string> LiquidBridgeSettings::parse(const std::vector<std::stri
       else if (value == "warn") lost_bridges_fatal = false;
       else throw SettingsError("lost_bridges must be 'error' or 'warn', got '" + value + "'");
     } else if (key == "reach") {
-      if (value == "bridges") reach_follows_bridges = true;
-      else if (value == "max_bridge_volume") reach_follows_bridges = false;
-      else throw SettingsError("reach must be 'bridges' or 'max_bridge_volume', got '" + value + "'");
+      if (value == "auto") reach_mode = ReachMode::Auto;
+      else if (value == "bridges") reach_mode = ReachMode::Bridges;
+      else if (value == "max_bridge_volume") reach_mode = ReachMode::MaxBridgeVolume;
+      else throw SettingsError("reach must be 'auto', 'bridges' or 'max_bridge_volume', got '" +
+                               value + "'");
     }
   }
   if ((initial_volume > 0.0) == (liquid_content > 0.0))

@@ -31,7 +31,13 @@ struct LiquidBridgeSettings {
   std::string file_path;            // `file PATH N`: the vector every N steps
   int file_every = 0;
   bool lost_bridges_fatal = true;   // `lost_bridges error | warn`
-  bool reach_follows_bridges = false;  // `reach bridges | max_bridge_volume` (default)
+  /// `reach auto | bridges | max_bridge_volume`: the neighbour lists reach the
+  /// bridges present (Bridges) or every bridge up to max_bridge_volume
+  /// (MaxBridgeVolume); Auto (the default) is Bridges unless a LIGGGHTS style
+  /// that reads the same contact distance factor is defined
+  /// (doc/fix_liquid_bridge.md, "Neighbour list").
+  enum class ReachMode { Auto, Bridges, MaxBridgeVolume };
+  ReachMode reach_mode = ReachMode::Auto;
 
   /// One keyword of the table: its name and how many words follow it.
   struct Keyword {

@@ -46,7 +46,7 @@ TEST(FixSettings, Defaults) {
   EXPECT_EQ(s.suction_every, 10);
   EXPECT_EQ(s.file_every, 0);
   EXPECT_TRUE(s.lost_bridges_fatal);
-  EXPECT_FALSE(s.reach_follows_bridges);  // reach max_bridge_volume
+  EXPECT_EQ(s.reach_mode, LiquidBridgeSettings::ReachMode::Auto);
 }
 
 TEST(FixSettings, Values) {
@@ -63,7 +63,12 @@ TEST(FixSettings, Values) {
   EXPECT_EQ(s.file_path, "out.txt");
   EXPECT_EQ(s.file_every, 50);
   EXPECT_FALSE(s.lost_bridges_fatal);
-  EXPECT_TRUE(s.reach_follows_bridges);
+  EXPECT_EQ(s.reach_mode, LiquidBridgeSettings::ReachMode::Bridges);
+  LiquidBridgeSettings m, a;
+  m.parse(words("liquid_content 0.01 reach max_bridge_volume"));
+  EXPECT_EQ(m.reach_mode, LiquidBridgeSettings::ReachMode::MaxBridgeVolume);
+  a.parse(words("liquid_content 0.01 reach auto"));
+  EXPECT_EQ(a.reach_mode, LiquidBridgeSettings::ReachMode::Auto);
 }
 
 TEST(FixSettings, EveryWarnsOnlyWhenGivenWithMigration) {
@@ -96,7 +101,7 @@ TEST(FixSettings, Errors) {
   EXPECT_NE(error_of("liquid_content 0.01 insert_film 1e-12 insert_liquid_content 0.01")
                 .find("at most one"), std::string::npos);
   EXPECT_NE(error_of("liquid_content 0.01 model wet").find("model must be"), std::string::npos);
-  EXPECT_NE(error_of("liquid_content 0.01 reach 2").find("'bridges' or 'max_bridge_volume'"),
+  EXPECT_NE(error_of("liquid_content 0.01 reach 2").find("'auto', 'bridges' or 'max_bridge_volume'"),
             std::string::npos);
 }
 
@@ -121,7 +126,7 @@ TEST(FixSettings, TheDocTableNamesEveryKeyword) {
   // Every keyword with a default says it there.
   for (const char* k : {"model migration", "mu 0", "every 10", "walls hydrophobic",
                         "lost_bridges error", "formation_volume", "max_bridge_volume",
-                        "reach max_bridge_volume"})
+                        "reach auto"})
     EXPECT_NE(defaults.find(k), std::string::npos) << k;
   LiquidBridgeSettings s;
   s.parse(words("liquid_content 0.01"));

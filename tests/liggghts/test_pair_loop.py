@@ -150,6 +150,39 @@ def test_reach_following_the_bridges_changes_no_result(nprocs, tmp_path, monkeyp
     assert loop_stats(follows)[4] == loop_stats(fixed)[4]
 
 
+def reach_mode(run):
+    """fix liquid/bridge's `reach` keyword and what it resolved to at init
+    (LIQUID_FIX_STATS)."""
+    m = re.search(r"fix liquid/bridge: reach (\S+): (follows the bridges|max_bridge_volume's "
+                  r"throughout)", run.output)
+    assert m, run.output[-2000:]
+    return m.group(1), m.group(2) == "follows the bridges"
+
+
+def test_reach_auto_follows_the_bridges_unless_walls_read_the_factor(tmp_path, monkeypatch):
+    """`reach auto` (the default) follows the bridges in decks/star.in (no
+    granular wall, no pair/gran/local compute), bit for bit like `reach
+    bridges` and with its widening; in decks/wet_shear.in (fix wall/gran
+    primitive walls, which read the contact distance factor) it keeps
+    max_bridge_volume's reach throughout, like `reach max_bridge_volume`."""
+    monkeypatch.setenv("LIQUID_FIX_STATS", "1")
+    runs = {}
+    for reach in ("auto", "bridges"):
+        os.makedirs(tmp_path / reach)
+        runs[reach] = run_deck("star.in", 1, {"volume": 2e-11, "nsteps": 14000, "reach": reach},
+                               workdir=str(tmp_path / reach))
+        assert runs[reach].returncode == 0, runs[reach].output[-3000:]
+    assert reach_mode(runs["auto"]) == ("auto", True)
+    assert reach_mode(runs["bridges"]) == ("bridges", True)
+    assert physics_rows(runs["auto"]) == physics_rows(runs["bridges"])
+    assert reach_stats(runs["auto"]) == reach_stats(runs["bridges"])
+    assert reach_stats(runs["auto"])[2] == 1  # it widened, as with `reach bridges`
+    walls = run_with(None, 1, tmp_path / "walls")
+    assert reach_mode(walls) == ("auto", False)
+    factor, limit, widened = reach_stats(walls)
+    assert factor == limit and widened == 0
+
+
 @pytest.mark.parametrize("nprocs", [1, 2])
 def test_reach_widens_when_a_bridge_outgrows_it(nprocs, tmp_path, monkeypatch):
     """decks/star.in: five of B's six bridges rupture in one step and A-B
