@@ -58,6 +58,8 @@ U_SUCTION = ("gtest", "SuctionStage*")
 U_LEDGER = ("gtest", "LiquidLedger*")
 U_FORMATION = ("gtest", "FormationDraw.*")
 U_BALANCE = ("gtest", "LiquidBalance.*")
+U_TABLE_SCAN = ("gtest", "LaplaceTableTest.VolumeScan*")
+U_REACH = ("gtest", "Reach.*")
 
 MS = "src/capillary/migration_stages.cpp"
 SS = "src/capillary/suction_stage.cpp"
@@ -72,6 +74,8 @@ FX = "src/fix_liquid_bridge.cpp"
 PL = "src/granular_pair_liquid.h"
 CN = "src/capillary/contact_network.h"
 LW = "src/liquid_bridge_law.h"
+LT = "src/capillary/laplace_table.cpp"
+NR = "src/liquid_neighbour_reach.cpp"
 SC = "src/step_contacts.h"
 PAIR_LOOP = ("pytest", "test_pair_loop.py", "bit_for_bit and hertz_history and 1")
 WF_REBUILD = ("pytest", "test_workflows.py", "dropped_by_a_rebuild_is_counted")
@@ -211,6 +215,14 @@ MUTATIONS = [
     ("reach_outgrowth_not_counted", MS,
      "  sums[index] = outgrowth.count;\n", "  sums[index] = 0.0;\n",
      [REACH]),
+    ("volume_point_step_taken_unchecked", LT,
+     "      if (std::fabs(step) < kLastStep) return result(next, scan->point_slope);",
+     "      if (std::fabs(step) < 1e-3) return result(next, scan->point_slope);",
+     [U_TABLE_SCAN]),
+    ("reach_working_factor_below_the_floor", NR,
+     "  set_ = std::min(std::max(floor_, 1.0 + gap_factor_), limit_);",
+     "  set_ = std::min(1.0 + gap_factor_, limit_);",
+     [U_REACH]),
     ("contact_force_cache_ignores_volume", SC,
      "    if (e.volume != volume) {", "    if (e.volume < 0.0) {",
      [PAIR_LOOP]),

@@ -465,7 +465,9 @@ struct LaplaceTable::Lookup {
 LaplaceTable::LaplaceTable(double theta) : LaplaceTable(theta, default_cache_directory()) {}
 
 LaplaceTable::LaplaceTable(double theta, std::string cache_directory)
-    : theta_(theta), cache_directory_(std::move(cache_directory)) {
+    : theta_(theta),
+      single_turn_(theta <= kSingleTurnAngle),
+      cache_directory_(std::move(cache_directory)) {
   for (auto& n : nodes_) n.store(nullptr, std::memory_order_relaxed);
 }
 
@@ -669,6 +671,8 @@ class LaplaceTable::GapSlice {
   double s_R() const { return s_R_; }
   // L of volume grid row i (the rows of both ratio nodes coincide).
   double row_L(int i) const { return n0_->log_v0 + i * n0_->dlog_v; }
+  // The grid row at or below L (clamped to the rows' cells).
+  int row_below(double L) const { return cell(L).i; }
   int rows() const { return nv_; }
   double R() const { return R_; }
 
@@ -874,7 +878,14 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
   };
   const double margin = scan && scan->valid ? 1e-12 * std::max(std::fabs(scan->p_min), std::fabs(scan->p_max))
                                             : 0.0;
-  bool kept_cell = false;  // the scan starts at the kept root cell
+  // P and dP/dL of the row just evaluated, of the one above it, and of the
+  // root cell's lower row: what the scan keeps (VolumeScan)
+  double row_P = 0.0, row_slope = 0.0, upper_P = 0.0, upper_slope = 0.0;
+  double lower_P = 0.0, lower_slope = 0.0;
+  // The scan's first lower row, if already known (f, dP/dL, P there).
+  double hint_L = HUGE_VAL;  // (VolumeScan::hint_volume's L, if tried)
+  bool start_known = false;
+  double start_f = 0.0, start_d = 0.0, start_P = 0.0;
   if (scan && scan->valid && (pressure < scan->p_min - margin || pressure > scan->p_max + margin)) {
     // Every row above scan->row lies on one side of this target and no cell
     // there turns: the scan from the top would pass them all. Start at it.
@@ -882,8 +893,11 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
     hi = g.row_L(scan->row);
     f_hi = scan->p_upper - pressure;  // (the row's P and slope, kept: the same bits)
     d_hi = scan->slope_upper;
-    kept_cell = true;
     if (f_hi == 0.0) return result(hi, d_hi);
+    start_known = true;  // (the kept root cell's lower row)
+    start_f = scan->p_lower - pressure;
+    start_d = scan->slope_lower;
+    start_P = scan->p_lower;
     record = false;  // (what the scan knows stays valid)
   } else {
     if (scan) scan->valid = false;
@@ -891,6 +905,34 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
       return 0.0;  // no bridge at this gap in the range
     if (f_hi == 0.0) return result(L_top, d_hi);
     p_min = p_max = f_hi + pressure;
+    // A hint (VolumeScan::hint_volume, near the root): where P(L) at a fixed gap
+    // turns at most once (single_turn_), a cell whose upper row lies on the
+    // top's side of the target and whose lower row does not holds the first
+    // sign change from the top, and the rows above it lie between P(top) and
+    // P(upper row) without a turn: what the scan from the top would find.
+    // Else the scan runs as without the hint.
+    if (scan && scan->hint_volume > 0.0 && single_turn_) {
+      const double R = g.R();
+      hint_L = std::log(scan->hint_volume / (R * R * R));
+      const int i = g.row_below(hint_L);
+      double fu = 0.0, du = 0.0, Pu = 0.0, fl = 0.0, dl = 0.0, Pl = 0.0;
+      if (i >= kBottomRow && i + 1 <= first_row && excess(g.row_L(i + 1), i + 1, &fu, &du, &Pu) &&
+          fu != 0.0 && (fu < 0.0) == (f_hi < 0.0) && excess(g.row_L(i), i, &fl, &dl, &Pl) &&
+          (fl < 0.0) != (f_hi < 0.0)) {
+        p_min = std::min(p_min, Pu);
+        p_max = std::max(p_max, Pu);
+        start = i;
+        hi = g.row_L(i + 1);
+        f_hi = fu;
+        d_hi = du;
+        upper_P = Pu;
+        upper_slope = du;
+        start_known = true;
+        start_f = fl;
+        start_d = dl;
+        start_P = Pl;
+      }
+    }
   }
   // Smallest L with s_max(L) > s in (a, b), s_max(a) <= s < s_max(b): Newton
   // on the monotone s_max(L), bracketed.
@@ -909,10 +951,6 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
     return b;
   };
   double lo = 0.0, f_lo = 0.0, d_lo = 0.0;
-  // P and dP/dL of the row just evaluated, of the one above it, and of the
-  // root cell's lower row: what the scan keeps (VolumeScan)
-  double row_P = 0.0, row_slope = 0.0, upper_P = 0.0, upper_slope = 0.0;
-  double lower_P = 0.0, lower_slope = 0.0;
   bool bracketed = false;
   int bracket_row = -1;  // the lower row of the root cell, if a regular row
   for (int i = start; i >= kBottomRow - 1 && !bracketed; --i) {
@@ -922,10 +960,10 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
     double L = last ? L_bottom : g.row_L(i);
     if (!last && L >= hi) continue;
     bool exists = true;
-    if (kept_cell && i == start && !last) {  // the kept root cell's lower row
-      f_lo = scan->p_lower - pressure;
-      d_lo = scan->slope_lower;
-      row_P = scan->p_lower;
+    if (start_known && i == start && !last) {
+      f_lo = start_f;
+      d_lo = start_d;
+      row_P = start_P;
     } else {
       exists = excess(L, last ? -1 : i, &f_lo, &d_lo, &row_P);
     }
@@ -1007,16 +1045,37 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
   // Root in [lo, hi] (f(lo), f(hi) of opposite signs): Newton from the
   // secant point, safeguarded by bisection; once a step is below 1e-8 in
   // ln V it is the last (quadratic convergence: the error after it is ~1e-16).
+  // A kept point of an earlier call (VolumeScan): its Newton step to this
+  // target, if it lands in the bracket, is the start, or the result if it is
+  // as short as the loop's last step.
+  constexpr double kLastStep = 1e-8;
   const bool lo_negative = f_lo < 0.0;
   double L = (lo * f_hi - hi * f_lo) / (f_hi - f_lo), f = 0.0, d = 0.0;
   if (!(L > lo && L < hi)) L = 0.5 * (lo + hi);
+  if (scan && scan->has_point) {
+    const double step = (pressure - scan->point_P) / scan->point_slope;
+    const double next = scan->point_L + step;
+    if (next >= lo && next <= hi) {
+      if (std::fabs(step) < kLastStep) return result(next, scan->point_slope);
+      if (next > lo && next < hi) L = next;
+    }
+  } else if (hint_L > lo && hint_L < hi) {
+    L = hint_L;  // (the hint, if it lies in the bracket)
+  }
   for (int it = 0; it < 100; ++it) {
-    if (!excess(L, -1, &f, &d, nullptr)) return 0.0;  // (cannot happen above L_min)
+    double P_at = 0.0;
+    if (!excess(L, -1, &f, &d, &P_at)) return 0.0;  // (cannot happen above L_min)
+    if (scan && d != 0.0) {
+      scan->has_point = true;
+      scan->point_L = L;
+      scan->point_P = P_at;
+      scan->point_slope = d;
+    }
     if (f == 0.0) break;
     if ((f < 0.0) == lo_negative) lo = L; else hi = L;
     const double step = d != 0.0 ? f / d : 0.0;
     double next = L - step;
-    if (d != 0.0 && std::fabs(step) < 1e-8 && next >= lo && next <= hi) {
+    if (d != 0.0 && std::fabs(step) < kLastStep && next >= lo && next <= hi) {
       L = next;
       break;
     }

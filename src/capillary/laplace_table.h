@@ -57,13 +57,31 @@ class LaplaceTable {
   /// It also keeps the pressure and its L-slope at the root cell's two rows
   /// (they depend on the gap only), so such a call evaluates the interpolant
   /// only inside the cell.
+  /// It also keeps the last point the cell Newton evaluated (L, P, dP/dL):
+  /// a later call whose bracket holds the Newton step from it starts there,
+  /// and takes that step without an evaluation when it is below the Newton's
+  /// last-step size, as the Newton itself would (the same root of the same
+  /// interpolant, to round-off: doc/capillary_young_laplace.md, "M1's
+  /// passes").
   struct VolumeScan {
     bool valid = false;
     int row = 0;                 // the root cell's upper row
     double p_min = 0.0, p_max = 0.0;
     double p_upper = 0.0, slope_upper = 0.0;  // P, dP/dL at row
     double p_lower = 0.0, slope_lower = 0.0;  // ... at row - 1
+    bool has_point = false;      // (independent of valid: both hold for one gap)
+    double point_L = 0.0, point_P = 0.0, point_slope = 0.0;
+    /// Set by the caller before a fresh scan: a volume [m^3] near the root
+    /// (M1: the bridge's volume from the last solve; 0: none). Up to
+    /// kSingleTurnAngle its cell is tried first (two grid rows instead of
+    /// the rows from the top down), and the Newton starts there.
+    double hint_volume = 0.0;
   };
+  /// Contact angles up to which P(L) at a fixed gap turns at most once over
+  /// the table's volume range (tested on a fine grid: PressureAtAFixedGap-
+  /// TurnsAtMostOnce; above about 60 deg it can turn twice).
+  static constexpr double kSingleTurnAngle = 50.0 * 3.14159265358979323846 / 180.0;
+
   double volume(const BridgeParams& p, double pressure, double separation,
                 double* dvolume_dpressure, VolumeScan* scan) const;
   double volume(const BridgeParams& p, double pressure, double separation,
@@ -122,6 +140,7 @@ class LaplaceTable {
   GapSlice slice(const BridgeParams& p, double separation) const;
 
   double theta_;
+  bool single_turn_;  // theta_ <= kSingleTurnAngle
   std::string cache_directory_;
   mutable std::atomic<int> loaded_{0};
   mutable std::array<std::atomic<const Node*>, kRatioNodes> nodes_{};

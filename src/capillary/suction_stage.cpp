@@ -43,7 +43,11 @@ SuctionResult SuctionStage::solve_step(std::vector<Contact>& contacts, const Gra
     Contact& c = contacts[k];
     const double before = *c.volume;
     const bool candidate = before > 0.0 || c.gap < 0.0;
-    const double V = !candidate ? 0.0 : trial_valid_ ? trial_volumes_[k] : suction_volume(c, P, nullptr, nullptr);
+    // (not at the last pass's x: the pass's scans, reset in its first pass,
+    // hold for these gaps; with them the volumes cost almost nothing)
+    const double V = !candidate ? 0.0
+                     : trial_valid_ ? trial_volumes_[k]
+                                    : suction_volume(c, P, nullptr, &trial_scans_[k]);
     *c.volume = V;
     // in reach until the next solve (with a skin's margin), or outgrown
     if (V > 0.0 && !check_in_reach(reach, law_, c, V, radius)) outgrowth.add(V);
@@ -79,14 +83,21 @@ double SuctionStage::solve_pressure(const std::vector<Contact>& contacts, const 
   const double scale = law_.surface_tension() / (rsum[0] / rsum[1]);
   trial_volumes_.resize(contacts.size());
   // the gaps hold still during the solve: each bridge's volume scan is kept
-  // from pass to pass (LaplaceTable::VolumeScan, the same volumes bit for bit)
-  trial_scans_.assign(contacts.size(), LaplaceTable::VolumeScan{});
+  // from pass to pass (LaplaceTable::VolumeScan: the same volumes, to
+  // round-off), started afresh in the first pass
+  trial_scans_.resize(contacts.size());
+  bool first_pass = true;
   auto excess = [&](double x) {  // liquid held at x minus the total, and d/dx
     const double P = -scale * std::exp(x);
     double sums[2] = {0.0, 0.0};
     for (size_t k = 0; k < contacts.size(); ++k) {
       const Contact& c = contacts[k];
       double V = 0.0, dVdP = 0.0;
+      if (first_pass) {  // a fresh scan, with the bridge's volume as its hint
+        LaplaceTable::VolumeScan& scan = trial_scans_[k];
+        scan.valid = scan.has_point = false;
+        scan.hint_volume = *c.volume;
+      }
       if (*c.volume > 0.0 || c.gap < 0.0) {  // (the list's rule, to round-off)
         V = suction_volume(c, P, &dVdP, &trial_scans_[k]);
         sums[0] += c.ends() * V;
@@ -94,6 +105,7 @@ double SuctionStage::solve_pressure(const std::vector<Contact>& contacts, const 
       }
       trial_volumes_[k] = V;
     }
+    first_pass = false;
     exchange_.sum(sums, 2);
     ++evaluations_;
     trial_x_ = x;

@@ -21,6 +21,15 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
+// Two roots V of P(V) = P at one gap agree to round-off: in V itself
+// (1e-14 relative) or in the pressure difference their difference stands for
+// (dV over dV/dP, 1e-13 relative to P: ln V is ill-conditioned where dP/dV is
+// small, P where it is large).
+double root_difference(double v_a, double v_b, double dvolume_dpressure, double pressure) {
+  const double dv = std::fabs(v_a - v_b);
+  return std::min(dv / (1e-14 * std::fabs(v_b)), dv / (1e-13 * std::fabs(dvolume_dpressure * pressure)));
+}
+
 // Relative error with the floors of LaplaceTable::kRelativeErrorBound.
 double pressure_error(const BridgeParams& p, double table, double exact) {
   const double R = effective_radius(p.R1, p.R2);
@@ -265,15 +274,21 @@ TEST(LaplaceTableTest, VolumeAgreesWithScanAndDerivativeWithDifferences) {
               found, missed_by_scan, none, worst_V, worst_d);
 }
 
-// M1's passes at one gap: a VolumeScan kept from call to call gives what the
-// plain call gives, bit for bit (V and dV/dP), for targets near the first
-// (the shortcut) and far from it (across rows: a full scan), and the
-// shortcut is taken where it can be.
-TEST(LaplaceTableTest, VolumeScanGivesThePlainResultBitForBit) {
+// M1's passes at one gap: a VolumeScan kept from call to call gives the
+// plain call's root of the same interpolant, for targets near the first
+// (the kept cell, and the Newton step from the kept point, taken without an
+// evaluation when it is as short as the Newton's last step) and far from it
+// (across rows: a full scan). The Newton's last step leaves an error of
+// order its square (1e-16 in ln V), so the roots agree to round-off in P
+// (the difference in V over dV/dP, relative to P); dV/dP is the slope at the
+// last evaluated point, which may lie one such step away.
+// The kept cell is used where it can be, and so is the kept point.
+TEST(LaplaceTableTest, VolumeScanGivesThePlainRootToRoundOff) {
   std::mt19937 rng(21u);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const double l0 = std::log(LaplaceTable::kMinVolume), l1 = std::log(LaplaceTable::kMaxVolume);
-  int shortcuts = 0, calls = 0;
+  int shortcuts = 0, calls = 0, points = 0, same_bits = 0;
+  double worst_V = 0.0, worst_d = 0.0;
   for (double theta : {0.0, 30.0 * kDeg}) {
     const LaplaceTable& table = LaplaceTable::for_contact_angle(theta);
     for (int n = 0; n < 200; ++n) {
@@ -285,20 +300,120 @@ TEST(LaplaceTableTest, VolumeScanGivesThePlainResultBitForBit) {
       const double P0 = table.pressure(p, V0, s);
       LaplaceTable::VolumeScan scan;
       // a root find's sequence: close steps, then a far one, then close again
-      for (double rel : {0.0, 1e-3, -2e-4, 1e-7, 0.5, -1e-6, 2.0, 1e-9}) {
+      for (double rel : {0.0, 1e-3, -2e-4, 1e-7, 1e-12, 0.5, -1e-6, 2.0, 1e-9, 3e-13}) {
         const double P = P0 * (1.0 + rel);
         const bool could_skip = scan.valid;
+        points += scan.has_point;
         double d_plain = -1.0, d_scan = -2.0;
         const double v_plain = table.volume(p, P, s, &d_plain);
         const double v_scan = table.volume(p, P, s, &d_scan, &scan);
-        EXPECT_EQ(v_plain, v_scan) << "theta " << theta << " n " << n << " rel " << rel;
-        EXPECT_EQ(d_plain, d_scan) << "theta " << theta << " n " << n << " rel " << rel;
         ++calls;
+        if (v_plain == 0.0) {  // no bridge holds this suction at this gap
+          EXPECT_EQ(v_scan, 0.0) << "theta " << theta << " n " << n << " rel " << rel;
+          continue;
+        }
+        // the difference in V as the pressure difference it stands for,
+        // relative to P: how far apart the two roots are in the equation's
+        // own terms (ln V itself is ill-conditioned where dP/dV is small)
+        const double eV = std::fabs((v_scan - v_plain) / (d_plain * P));
+        const double ed = std::fabs(d_scan / d_plain - 1.0);
+        EXPECT_LT(root_difference(v_scan, v_plain, d_plain, P), 1.0) << "theta " << theta << " n " << n << " rel " << rel;
+        EXPECT_LT(ed, 1e-4) << "theta " << theta << " n " << n << " rel " << rel;
+        worst_V = std::max(worst_V, eV);
+        worst_d = std::max(worst_d, ed);
+        same_bits += v_plain == v_scan;
         shortcuts += could_skip && scan.valid;
       }
     }
   }
-  EXPECT_GT(shortcuts, calls / 3) << "the shortcut is rarely possible: " << shortcuts << " of " << calls;
+  EXPECT_GT(shortcuts, calls / 3) << "the kept cell is rarely used: " << shortcuts << " of " << calls;
+  EXPECT_GT(points, calls / 2) << "the kept point is rarely there: " << points << " of " << calls;
+  std::printf("[ table    ] kept scans: %d calls, %d same bits; worst dV/(P dV/dP) %.1e, rel. dV/dP %.1e\n",
+              calls, same_bits, worst_V, worst_d);
+}
+
+// What the hint of VolumeScan rests on: up to kSingleTurnAngle, P(L) at a
+// fixed gap has at most one interior extremum over the table's volume range
+// (sampled 1 000 times per case, 150 cases per angle, radius ratios 1-1.5);
+// the contact angles above it show two (so the hint is not used there).
+TEST(LaplaceTableTest, PressureAtAFixedGapTurnsAtMostOnce) {
+  std::mt19937 rng(5u);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double l0 = std::log(LaplaceTable::kMinVolume), l1 = std::log(LaplaceTable::kMaxVolume);
+  int twice_above = 0;
+  for (double deg : {0.0, 10.0, 30.0, 50.0, 70.0}) {
+    const double theta = deg * kDeg;
+    const LaplaceTable& table = LaplaceTable::for_contact_angle(theta);
+    for (int n = 0; n < 150; ++n) {
+      const BridgeParams p{1e-3, 1e-3 * (1.0 + 0.5 * uniform(rng)), theta, 0.05};
+      const double R = effective_radius(p.R1, p.R2);
+      const double Vref = std::exp(l0 + (l1 - l0) * uniform(rng)) * R * R * R;
+      const double s = uniform(rng) * table.max_separation(p, Vref);
+      constexpr int N = 1000;
+      int extrema = 0, last_sign = 0;
+      double before = 0.0;
+      for (int k = 0; k <= N; ++k) {
+        const double P = table.pressure(p, std::exp(l0 + (l1 - l0) * k / N) * R * R * R, s);
+        if (P != 0.0 && before != 0.0 && std::fabs(P - before) > 1e-13 * std::fabs(P)) {
+          const int sign = P > before ? 1 : -1;
+          extrema += last_sign != 0 && sign != last_sign;
+          last_sign = sign;
+        }
+        before = P;
+      }
+      if (theta <= LaplaceTable::kSingleTurnAngle)
+        EXPECT_LE(extrema, 1) << deg << " deg, R2/R1 " << p.R2 / p.R1 << ", s/R " << s / R;
+      else
+        twice_above += extrema > 1;
+    }
+  }
+  EXPECT_GT(twice_above, 0) << "the angle above kSingleTurnAngle turned at most once too";
+}
+
+// M1's first pass: a fresh VolumeScan with a hint (a volume near the root,
+// at the root's cell or next to it, or far from it, or none) gives the
+// plain call's root to round-off, at angles with and without the hint.
+TEST(LaplaceTableTest, AHintedScanGivesThePlainRoot) {
+  std::mt19937 rng(33u);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double l0 = std::log(LaplaceTable::kMinVolume), l1 = std::log(LaplaceTable::kMaxVolume);
+  int calls = 0, kept = 0;
+  for (double deg : {0.0, 10.0, 30.0, 70.0}) {
+    const double theta = deg * kDeg;
+    const LaplaceTable& table = LaplaceTable::for_contact_angle(theta);
+    for (int n = 0; n < 300; ++n) {
+      const BridgeParams p{0.9e-3, 0.9e-3 * (1.0 + 0.5 * uniform(rng)), theta, 0.05};
+      const double R = effective_radius(p.R1, p.R2);
+      const double V0 = std::exp(l0 + (l1 - l0) * (0.05 + 0.9 * uniform(rng))) * R * R * R;
+      const double s = 0.95 * uniform(rng) * table.max_separation(p, V0);
+      const double P = table.pressure(p, V0, s) * (1.0 + 0.02 * (uniform(rng) - 0.5));
+      for (double hint : {V0, V0 * 1.001, V0 * 0.7, V0 * 1.4, V0 * 50.0, V0 * 0.01, 0.0}) {
+        double d_plain = -1.0, d_hint = -2.0;
+        const double v_plain = table.volume(p, P, s, &d_plain);
+        LaplaceTable::VolumeScan scan;
+        scan.hint_volume = hint;
+        const double v_hint = table.volume(p, P, s, &d_hint, &scan);
+        ++calls;
+        kept += scan.valid;
+        if (v_plain == 0.0) {
+          EXPECT_EQ(v_hint, 0.0) << deg << " deg n " << n << " hint " << hint / V0;
+          continue;
+        }
+        EXPECT_LT(root_difference(v_hint, v_plain, d_plain, P), 1.0)
+            << deg << " deg n " << n << " hint " << hint / V0 << ": " << v_hint / v_plain - 1.0;
+        EXPECT_LT(std::fabs(d_hint / d_plain - 1.0), 1e-4) << deg << " deg n " << n;
+        // what the scan keeps serves the next pass as the plain scan's would
+        double d_next = 0.0, d_next_plain = 0.0;
+        const double v_next = table.volume(p, P * (1.0 + 1e-6), s, &d_next, &scan);
+        const double v_next_plain = table.volume(p, P * (1.0 + 1e-6), s, &d_next_plain);
+        if (v_next_plain > 0.0) {
+          EXPECT_LT(root_difference(v_next, v_next_plain, d_next_plain, P), 1.0)
+              << deg << " deg n " << n << " hint " << hint / V0 << " (next pass)";
+        }
+      }
+    }
+  }
+  EXPECT_GT(kept, calls / 3);
 }
 
 TEST(LaplaceTableTest, VolumeDerivativeAtTheEnds) {
