@@ -830,6 +830,37 @@ LaplaceTable::GapSlice LaplaceTable::slice(const BridgeParams& p, double separat
   return GapSlice(q.n0, q.n1, q.t, q.R, q.inv_R, p.gamma, separation > 0.0 ? separation : 0.0);
 }
 
+namespace {
+
+// The cell Newton's last step in L (volume()): after a step below it the
+// error is ~1e-16.
+constexpr double kLastStep = 1e-8;
+
+// How far outside the kept range of P over the rows above the root cell a
+// target must lie for that cell to bracket it (VolumeScan).
+double kept_range_margin(const LaplaceTable::VolumeScan& scan) {
+  return 1e-12 * std::max(std::fabs(scan.p_min), std::fabs(scan.p_max));
+}
+
+// What volume() returns when a valid scan's kept cell brackets the target
+// and the Newton step from its kept point is as short as the Newton's last
+// step: the same numbers, without resolving the radius ratio and the gap
+// (M1's later passes). 0 where that is not the case.
+double kept_root(const LaplaceTable::VolumeScan& scan, double pressure, double* dvolume_dpressure) {
+  const double margin = kept_range_margin(scan);
+  if (!(pressure < scan.p_min - margin || pressure > scan.p_max + margin)) return 0.0;  // (and NaN)
+  const double f_upper = scan.p_upper - pressure, f_lower = scan.p_lower - pressure;
+  if (f_upper == 0.0 || f_lower == 0.0 || (f_lower < 0.0) == (f_upper < 0.0)) return 0.0;
+  const double step = (pressure - scan.point_P) / scan.point_slope;
+  const double next = scan.point_L + step;
+  if (!(std::fabs(step) < kLastStep && next >= scan.L_lower && next <= scan.L_upper)) return 0.0;
+  const double V = std::exp(next) * scan.R * scan.R * scan.R;
+  if (dvolume_dpressure) *dvolume_dpressure = V / scan.point_slope;
+  return V;
+}
+
+}  // namespace
+
 double LaplaceTable::volume(const BridgeParams& p, double pressure, double separation,
                             double* dvolume_dpressure) const {
   return volume(p, pressure, separation, dvolume_dpressure, nullptr);
@@ -844,6 +875,10 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
   // first sign change of f = P(L) - pressure (or a turn of P inside a cell
   // that crosses the target), then solve in that cell by Newton on the
   // interpolant with its analytic derivative, kept inside the bracket.
+  if (scan && scan->valid && scan->has_point) {
+    const double V = kept_root(*scan, pressure, dvolume_dpressure);
+    if (V > 0.0) return V;
+  }
   if (dvolume_dpressure) *dvolume_dpressure = 0.0;
   if (!std::isfinite(pressure)) return 0.0;
   const GapSlice g = slice(p, separation);
@@ -876,8 +911,7 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
     p_min = std::min(p_min, P);
     p_max = std::max(p_max, P);
   };
-  const double margin = scan && scan->valid ? 1e-12 * std::max(std::fabs(scan->p_min), std::fabs(scan->p_max))
-                                            : 0.0;
+  const double margin = scan && scan->valid ? kept_range_margin(*scan) : 0.0;
   // P and dP/dL of the row just evaluated, of the one above it, and of the
   // root cell's lower row: what the scan keeps (VolumeScan)
   double row_P = 0.0, row_slope = 0.0, upper_P = 0.0, upper_slope = 0.0;
@@ -1041,14 +1075,16 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
     scan->slope_upper = upper_slope;
     scan->p_lower = lower_P;
     scan->slope_lower = lower_slope;
+    scan->L_lower = g.row_L(bracket_row);
+    scan->L_upper = g.row_L(bracket_row + 1);
+    scan->R = g.R();
   }
   // Root in [lo, hi] (f(lo), f(hi) of opposite signs): Newton from the
   // secant point, safeguarded by bisection; once a step is below 1e-8 in
   // ln V it is the last (quadratic convergence: the error after it is ~1e-16).
   // A kept point of an earlier call (VolumeScan): its Newton step to this
   // target, if it lands in the bracket, is the start, or the result if it is
-  // as short as the loop's last step.
-  constexpr double kLastStep = 1e-8;
+  // as short as the loop's last step (kept_root() takes that case first).
   const bool lo_negative = f_lo < 0.0;
   double L = (lo * f_hi - hi * f_lo) / (f_hi - f_lo), f = 0.0, d = 0.0;
   if (!(L > lo && L < hi)) L = 0.5 * (lo + hi);

@@ -71,6 +71,7 @@ class LaplaceTable {
     double p_lower = 0.0, slope_lower = 0.0;  // ... at row - 1
     bool has_point = false;      // (independent of valid: both hold for one gap)
     double point_L = 0.0, point_P = 0.0, point_slope = 0.0;
+    double L_lower = 0.0, L_upper = 0.0, R = 0.0;  // the root cell's rows' L; the radius
     /// Set by the caller before a fresh scan: a volume [m^3] near the root
     /// (M1: the bridge's volume from the last solve; 0: none). Up to
     /// kSingleTurnAngle its cell is tried first (two grid rows instead of

@@ -287,7 +287,7 @@ TEST(LaplaceTableTest, VolumeScanGivesThePlainRootToRoundOff) {
   std::mt19937 rng(21u);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const double l0 = std::log(LaplaceTable::kMinVolume), l1 = std::log(LaplaceTable::kMaxVolume);
-  int shortcuts = 0, calls = 0, points = 0, same_bits = 0;
+  int shortcuts = 0, calls = 0, points = 0, same_bits = 0, short_ways = 0;
   double worst_V = 0.0, worst_d = 0.0;
   for (double theta : {0.0, 30.0 * kDeg}) {
     const LaplaceTable& table = LaplaceTable::for_contact_angle(theta);
@@ -304,9 +304,18 @@ TEST(LaplaceTableTest, VolumeScanGivesThePlainRootToRoundOff) {
         const double P = P0 * (1.0 + rel);
         const bool could_skip = scan.valid;
         points += scan.has_point;
-        double d_plain = -1.0, d_scan = -2.0;
+        double d_plain = -1.0, d_scan = -2.0, d_through = -3.0;
+        // the same scan without its kept radius: volume() cannot take the
+        // short way (kept_root() gives 0) and goes through the cell, which
+        // must give the same bits
+        LaplaceTable::VolumeScan through = scan;
+        through.R = 0.0;
         const double v_plain = table.volume(p, P, s, &d_plain);
         const double v_scan = table.volume(p, P, s, &d_scan, &scan);
+        const double v_through = table.volume(p, P, s, &d_through, &through);
+        EXPECT_EQ(v_scan, v_through) << "theta " << theta << " n " << n << " rel " << rel;
+        EXPECT_EQ(d_scan, d_through) << "theta " << theta << " n " << n << " rel " << rel;
+        short_ways += could_skip && scan.has_point;
         ++calls;
         if (v_plain == 0.0) {  // no bridge holds this suction at this gap
           EXPECT_EQ(v_scan, 0.0) << "theta " << theta << " n " << n << " rel " << rel;
@@ -328,6 +337,7 @@ TEST(LaplaceTableTest, VolumeScanGivesThePlainRootToRoundOff) {
   }
   EXPECT_GT(shortcuts, calls / 3) << "the kept cell is rarely used: " << shortcuts << " of " << calls;
   EXPECT_GT(points, calls / 2) << "the kept point is rarely there: " << points << " of " << calls;
+  EXPECT_GT(short_ways, calls / 4);
   std::printf("[ table    ] kept scans: %d calls, %d same bits; worst dV/(P dV/dP) %.1e, rel. dV/dP %.1e\n",
               calls, same_bits, worst_V, worst_d);
 }
