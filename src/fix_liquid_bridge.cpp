@@ -73,7 +73,7 @@ FixLiquidBridge::FixLiquidBridge(LAMMPS* lmp, int narg, char** arg)
   extvector = 0;
   restart_global = 1;
   restart_peratom = 1;
-  comm_forward = liquid::LiggghtsExchange::max_stride();
+  comm_forward = liquid::LiggghtsExchange::comm_forward();
   create_attribute = 1;  // set_arrays() for grains created later
   // ... but not for every grain at this fix's first setup (Modify::setup
   // does that for a new fix): the films are set up by initialise_bridges()

@@ -23,7 +23,11 @@
 #                      separated (default 16,27 = 4096,19683; 4000 -> 16)
 #   --reps N           repetitions (default 3)
 #   --steps N          sheared steps per case (default 2000)
-#   --m1-steps N       sheared steps of M1 (default steps/10, at least 50)
+#   --m1-steps N       sheared steps of M1 (default: as many as the others';
+#                      M1's cost per step grows as bridges form in the first
+#                      few thousand steps, so a shorter run understates it
+#                      against M2's: 1.31 against 1.54 times M2 at 200 and
+#                      2 000 steps on the dense deck, sixth sitting)
 #   --models LIST      default dry,easo,m2,m2laplace,m1
 #   --ranks LIST       default 1,2
 #   --exe PATH         the liggghts-liquid to measure (default: this tree's
@@ -68,7 +72,7 @@ while [ $# -gt 0 ]; do
   shift
 done
 [ "$quick" = 1 ] && [ "$results_set" = 0 ] && no_results=1
-[ -n "$m1_steps" ] || m1_steps=$(( steps / 10 > 50 ? steps / 10 : 50 ))
+[ -n "$m1_steps" ] || m1_steps=$steps
 
 if [ -z "$exe" ] || [ "$percontact" = 1 ]; then
   if [ "$build" = 1 ]; then prepare_build; else setup_mpi_env; fi

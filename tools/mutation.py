@@ -60,6 +60,7 @@ U_FORMATION = ("gtest", "FormationDraw.*")
 U_BALANCE = ("gtest", "LiquidBalance.*")
 U_TABLE_SCAN = ("gtest", "LaplaceTableTest.VolumeScan*")
 U_REACH = ("gtest", "Reach.*")
+EVENTS_SPARSE = ("pytest", "test_conservation.py", "events_sent")
 
 MS = "src/capillary/migration_stages.cpp"
 SS = "src/capillary/suction_stage.cpp"
@@ -76,6 +77,7 @@ CN = "src/capillary/contact_network.h"
 LW = "src/liquid_bridge_law.h"
 LT = "src/capillary/laplace_table.cpp"
 NR = "src/liquid_neighbour_reach.cpp"
+EXC = "src/liquid_exchange.cpp"
 SC = "src/step_contacts.h"
 PAIR_LOOP = ("pytest", "test_pair_loop.py", "bit_for_bit and hertz_history and 1")
 WF_REBUILD = ("pytest", "test_workflows.py", "dropped_by_a_rebuild_is_counted")
@@ -223,6 +225,9 @@ MUTATIONS = [
      "  const double V = std::exp(next) * scan.R * scan.R * scan.R;",
      "  const double V = std::exp(scan.point_L) * scan.R * scan.R * scan.R;",
      [U_TABLE_SCAN]),
+    ("sparse_rows_leave_stale_ghost_rows", EXC,
+     "    zero_rows(next, k);\n", "    (void)next;\n",
+     [EVENTS_SPARSE]),
     ("reach_working_factor_below_the_floor", NR,
      "  set_ = std::min(std::max(floor_, 1.0 + gap_factor_), limit_);",
      "  set_ = std::min(1.0 + gap_factor_, limit_);",

@@ -79,11 +79,32 @@ class Exchange {
   /// grain to its ghosts and images; `vector_offsets` lists the 3-vectors
   /// in a row (offsets of their x components), turned into an image's frame.
   virtual void forward(double* per_grain, int stride, const std::vector<int>& vector_offsets) = 0;
+  /// How many leading values of a row are in use (0: none).
+  using RowLength = int (*)(const double* row, int stride);
+  /// forward() for rows that are mostly unused (the events of a step): only
+  /// the first length(row) values of an owned row reach its ghosts, whose
+  /// values beyond them are set to zero (or, whole rows sent, are the
+  /// owner's: zeros too where `length` is length_through_last_value; where
+  /// it is a count's, the stages do not read past it). The default sends
+  /// whole rows.
+  virtual void forward_rows(double* per_grain, int stride, RowLength length,
+                            const std::vector<int>& vector_offsets) {
+    (void)length;
+    forward(per_grain, stride, vector_offsets);
+  }
   /// Sums `n` values over all processors, in place.
   virtual void sum(double* values, int n) = 0;
   /// The largest of each of `n` values over all processors, in place.
   virtual void max(double* values, int n) = 0;
 };
+
+/// A row's values up to its last one that is not +0.0 (bit for bit: -0.0
+/// counts as a value): the rest are zeros, which forward_rows may leave out.
+inline int length_through_last_value(const double* row, int stride) {
+  int n = stride;
+  while (n > 0 && row[n - 1] == 0.0 && !std::signbit(row[n - 1])) --n;
+  return n;
+}
 
 /// The exchange of a network that lives on one processor only, without
 /// ghosts (tests, tools).

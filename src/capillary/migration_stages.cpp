@@ -138,7 +138,8 @@ void MigrationStages::redistribute_ruptured_liquid(std::vector<Contact>& contact
   const double gamma = law_.surface_tension();
   const size_t n = static_cast<size_t>(grains.n_all);
   std::fill(weight_sums_.begin(), weight_sums_.begin() + n * kMaxEvents, 0.0);
-  exchange_.forward(events_.data(), kEventStride, event_vector_offsets());
+  exchange_.forward_rows(events_.data(), kEventStride, &GrainEvents::used_length,
+                         event_vector_offsets());
 
   // Weight of a surviving bridge at grain end g for event k.
   auto weight = [&](int g, const double dir[3], double pressure, int k) {
@@ -164,7 +165,7 @@ void MigrationStages::redistribute_ruptured_liquid(std::vector<Contact>& contact
       if (weight_sums_[g * kMaxEvents + k] <= 0.0) grains.film[g] += ev.half_volume(k);
   }
 
-  exchange_.forward(weight_sums_.data(), kMaxEvents, kNoVectors);
+  exchange_.forward_rows(weight_sums_.data(), kMaxEvents, &length_through_last_value, kNoVectors);
 
   // Every copy of every surviving bridge takes its share from both ends.
   for (Contact& c : contacts) {
@@ -213,7 +214,7 @@ double MigrationStages::formation_stage(std::vector<Contact>& contacts, const Gr
     formation_[2 * g + 1] = d.draw_fraction;
   }
 
-  exchange_.forward(formation_.data(), 2, kNoVectors);
+  exchange_.forward_rows(formation_.data(), 2, &length_through_last_value, kNoVectors);
 
   double formed = 0.0;
   for (Contact& c : contacts) {

@@ -31,6 +31,10 @@ class GrainEvents {
   const double* direction(int k) const { return row_ + direction_offset(k); }
   double half_volume(int k) const { return row_[direction_offset(k) + 3]; }
   void clear() { row_[0] = 0.0; }
+  /// The values of `row` in use: the count and its events (Exchange::RowLength).
+  static int used_length(const double* row, int) {
+    return row[0] > 0.0 ? 1 + 4 * static_cast<int>(row[0]) : 0;
+  }
   /// A further event; beyond kMax (rare) merged into the last one, which
   /// still conserves the liquid.
   void record(const double direction[3], double half_volume) {

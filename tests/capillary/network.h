@@ -45,6 +45,16 @@ class MirrorExchange : public capillary::Exchange {
     for (const auto& go : ghost_of)
       for (int e = 0; e < stride; ++e) rows[go.first * stride + e] = rows[go.second * stride + e];
   }
+  /// As LiggghtsExchange: the values of a row in use, zeros beyond them.
+  void forward_rows(double* rows, int stride, RowLength length,
+                    const std::vector<int>&) override {
+    ++forwards;
+    for (const auto& go : ghost_of) {
+      const int n = length(&rows[go.second * stride], stride);
+      for (int e = 0; e < stride; ++e)
+        rows[go.first * stride + e] = e < n ? rows[go.second * stride + e] : 0.0;
+    }
+  }
   void sum(double*, int) override { ++sums; }
   void max(double*, int) override {}
 };

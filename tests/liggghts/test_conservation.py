@@ -52,6 +52,26 @@ def test_one_and_two_ranks_agree():
     assert one.thermo[1]["f_liquid[4]"] == two.thermo[1]["f_liquid[4]"]
 
 
+@pytest.mark.parametrize("nprocs", [2, 4])
+def test_events_sent_only_for_the_grains_that_have_them(nprocs, monkeypatch):
+    """The fix sends a step's rupture events, weight sums and formation
+    supplies to the ghosts only for the grains that have them
+    (forward_comm_variable_fix); LIQUID_DENSE_EXCHANGE sends every border
+    grain's whole rows. Both runs give every thermo row bit for bit, on 2
+    ranks and on 4 (where rows go on to ghosts of ghosts)."""
+    runs = {}
+    for mode in ("sparse", "dense"):
+        if mode == "dense":
+            monkeypatch.setenv("LIQUID_DENSE_EXCHANGE", "1")
+        else:
+            monkeypatch.delenv("LIQUID_DENSE_EXCHANGE", raising=False)
+        runs[mode] = run_deck("wet_shear.in", nprocs, dict(SHEAR, nsteps=10000))
+        assert_conserved(runs[mode])
+    rows = [[tuple(sorted(row.items())) for row in runs[m].thermo] for m in ("sparse", "dense")]
+    assert rows[0] == rows[1]
+    assert runs["sparse"].last("f_liquid[5]") > 100 and runs["sparse"].last("f_liquid[6]") > 100
+
+
 @pytest.mark.parametrize("nprocs", [1, 2])
 def test_restart_keeps_every_bridge_and_film(nprocs):
     first = run_deck("wet_shear.in", nprocs, dict(SHEAR, nsteps=10000))

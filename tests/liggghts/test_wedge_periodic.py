@@ -281,6 +281,20 @@ def test_sheared_sector_one_and_two_ranks_agree(tmp_path_factory):
     assert one.last("f_liquid[4]") == pytest.approx(two.last("f_liquid[4]"), rel=0.1)
 
 
+def test_events_reach_the_images_as_whole_rows(tmp_path, tmp_path_factory, monkeypatch):
+    """With the images of fix wedge/periodic, the events, weight sums and
+    formation supplies reach the ghosts only for the grains that have them
+    and the images as whole rows turned into their frame: every thermo row
+    of the sheared sector on 2 ranks as with whole rows to the ghosts too
+    (LIQUID_DENSE_EXCHANGE)."""
+    sparse = sheared(2, tmp_path_factory)
+    monkeypatch.setenv("LIQUID_DENSE_EXCHANGE", "1")
+    dense = sheared_sector(tmp_path, 2)
+    assert [tuple(sorted(r.items())) for r in sparse.thermo] == \
+        [tuple(sorted(r.items())) for r in dense.thermo]
+    assert sparse.last("f_liquid[5]") > 100 and sparse.last("f_wedge[2]") > 50
+
+
 def test_pair_loop_contact_list_across_the_faces(tmp_path, monkeypatch):
     """The fix walks the contact list the pair loop recorded (images across
     the faces included); on 2 ranks, with grains crossing the faces and
