@@ -15,19 +15,20 @@
 # MPI_LAUNCH ("srun"; e.g. "mpirun -np $SLURM_NTASKS" for Open MPI's mpirun
 # inside the allocation), CHAIN_MAX (20 jobs).
 #
-# Cost MEASURED at full size (2026-12-24, bench/ring_cost.sh, bench/RESULTS.md
-# "The full ring's cost"; M2, the deck's defaults, 235 968 grains on the
-# lattice start, 2 000 shear steps): 0.531 us of core time per grain and step
-# on 1 rank (125 ms per step), 0.568 on 2 ranks (67 ms per step); memory per
-# rank: LIGGGHTS 441 MB on 1 rank, 228 MB on 2, peak RSS 694 / 400 MB (about
-# 55 MB plus 3 kB per grain: ~80 MB per rank at 64 ranks). EXTRAPOLATED from
-# that: 3.16e6 steps per turn -> 118 core hours per turn, 940 for 8 turns;
-# LIGGGHTS 3.8 cannot balance the load, and the uniform 8 x 8 grid puts up to
-# 1.8 x the mean number of grains on the ranks inside the annulus, so about
-# 3.3 h per turn on 64 ranks, 26 h for 8 turns (13 h on 128, 7 h on 256; M1
-# with every 1000: about 43 h on 64), if the cost per grain-step holds at a
-# few thousand grains per rank, which the measurement (1 and 2 ranks) does
-# not show. Two 24 h jobs, three with queue margins; time the first 0.05 turn.
+# Cost MEASURED at full size (2026-12-24 15:40, bench/ring_cost.sh,
+# bench/RESULTS.md "The full ring's cost, again"; M2, the deck's defaults,
+# 235 968 grains on the lattice start, 2 000 shear steps): 0.416 us of core
+# time per grain and step on 1 rank (98 ms per step), 0.379 on 2 ranks (45 ms
+# per step); memory per rank: LIGGGHTS 389 MB on 1 rank, 203 MB on 2, peak
+# RSS 619 / 347 MB (about 55 MB plus 2.5 kB per grain: ~70 MB per rank at 64
+# ranks). EXTRAPOLATED from that: 3.16e6 steps per turn -> 79 core hours per
+# turn, 630 for 8 turns; LIGGGHTS 3.8 cannot balance the load, and the
+# uniform 8 x 8 grid puts up to 1.8 x the mean number of grains on the ranks
+# inside the annulus, so about 2.2 h per turn on 64 ranks, 18 h for 8 turns
+# (9 h on 128, 4.5 h on 256; M1 with every 1000: about 35 h on 64), if the
+# cost per grain-step holds at a few thousand grains per rank, which the
+# measurement (1 and 2 ranks) does not show. One 24 h job, two with queue
+# margins; time the first 0.05 turn.
 #
 # Ranks and processor grid: the deck says `processors * * 1`; LIGGGHTS
 # factors the rank count over the square box: 64 -> 8 x 8 x 1, 128 -> 16 x 8,

@@ -21,10 +21,11 @@
 # Cost MEASURED on one core of the development machine (M2, fast setting,
 # shear stage, 2026-12-18): about 1.8 ms per step, 5.66e6 steps for 8 turns:
 # about 3 h (M1: 1.09 x); the paper setting about 13 h, two 12 h jobs of the
-# chain (2026-12-24, bench/ring_cost.sh, the paper setting over the first
-# 2 000 steps of a fresh packing: 1.09 ms per step, 0.331 us per grain-step,
-# 19 MB in LIGGGHTS' count, 58 MB peak RSS; the full ring's grain-step costs
-# 1.6 x as much). Measure the first 0.05 turn of your run and adjust --time.
+# chain (2026-12-24 15:40, bench/ring_cost.sh, the paper setting over the
+# first 2 000 steps of a fresh packing: 0.75 ms per step, 0.227 us per
+# grain-step, 18 MB in LIGGGHTS' count, 55 MB peak RSS; the full ring's
+# grain-step costs 1.8 x as much; at 03:37, before issue 25's last levers,
+# 1.09 ms per step). Measure the first 0.05 turn of your run and adjust --time.
 #
 # Output cadence: thermo and liquid.txt 400 times over the run, atom and bridge
 # dumps every 0.5 turn (16 over 8 turns, as the README's runs; about 0.4 MB +
