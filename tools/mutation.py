@@ -105,10 +105,12 @@ MUTATIONS = [
      "radius_[c.j], volume,\n                                    c.gap / 1.2);",
      [RUPTURE_DISTANCE, ACC_M1_RUPTURE, SUCTION]),
     ("events_forward_skipped", MS,
-     "  exchange_.forward(events_.data(), kEventStride, event_vector_offsets());\n", "",
+     "  exchange_.forward_rows(events_.data(), kEventStride, &GrainEvents::used_length,\n"
+     "                         event_vector_offsets());\n", "",
      [U_STAGES, ACC_TOTALS_2, WEDGE_FACE]),
     ("weight_sums_forward_skipped", MS,
-     "  exchange_.forward(weight_sums_.data(), kMaxEvents, kNoVectors);\n", "",
+     "  exchange_.forward_rows(weight_sums_.data(), kMaxEvents, &length_through_last_value, kNoVectors);\n",
+     "",
      [U_STAGES, ACC_TOTALS_2]),
     ("lone_rupture_half_not_kept_as_film", MS,
      "grains.film[g] += ev.half_volume(k);", "grains.film[g] += 0.0 * ev.half_volume(k);",
@@ -186,8 +188,17 @@ MUTATIONS = [
      "MPI_DOUBLE, MPI_SUM, world_", "MPI_DOUBLE, MPI_MAX, world_",
      [ACC_TOTALS_2]),
     ("exchange_pack_row_stride_dropped", EX,
-     "rows_ + static_cast<size_t>(list[k]) * stride_", "rows_ + static_cast<size_t>(list[k])",
-     [ACC_TOTALS_2]),
+     "    const double* row = rows_ + static_cast<size_t>(list[k]) * stride_;\n"
+     "    for (int e = 0; e < stride_; ++e) buf[m++] = row[e];",
+     "    const double* row = rows_ + static_cast<size_t>(list[k]);\n"
+     "    for (int e = 0; e < stride_; ++e) buf[m++] = row[e];",
+     [FILM_FLOW_2]),
+    ("exchange_rows_in_use_stride_dropped", EX,
+     "    const double* row = rows_ + static_cast<size_t>(list[k]) * stride_;\n"
+     "    const int length = length_(row, stride_);",
+     "    const double* row = rows_ + static_cast<size_t>(list[k]);\n"
+     "    const int length = length_(row, stride_);",
+     [EVENTS_SPARSE, ACC_TOTALS_2]),
     ("exchange_images_not_forwarded", EX,
      "  if (images_) images_->forward_images(fix_, vector_offsets);\n", "",
      [WEDGE_FACE]),
@@ -365,7 +376,7 @@ def main():
     signal.signal(signal.SIGHUP, on_signal)
 
     started = time.time()
-    targets = ["liggghts-liquid", "test_capillary"]
+    targets = ["liggghts-liquid", "test_capillary", "liquid-bridge-calc"]
     log("build of the unmutated sources")
     ok, out = build(build_dir, targets)
     if not ok:
