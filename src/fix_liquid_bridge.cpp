@@ -366,19 +366,12 @@ void FixLiquidBridge::note_reach_floor(double contact_distance_factor) {
   reach_.note_floor(contact_distance_factor);
 }
 
-// `reach auto`: LIGGGHTS' granular walls (fix wall/gran, mesh and primitive)
-// treat a grain closer to a wall than (contact_distance_factor - 1) R as near
-// it (contact history, surfacesClose), and compute pair/gran/local lists the
-// pairs within that factor: with any of them the working reach would change
-// what they do, so the reach stays at max_bridge_volume's.
+// `reach auto`: does a fix or compute of the deck read LIGGGHTS' factor too?
 bool FixLiquidBridge::contact_distance_read_elsewhere() const {
   for (int f = 0; f < modify->nfix; ++f)
-    if (modify->fix[f] && strncmp(modify->fix[f]->style, "wall/gran", 9) == 0) return true;
-  for (int c = 0; c < modify->ncompute; ++c) {
-    const char* style = modify->compute[c]->style;
-    if (strcmp(style, "pair/gran/local") == 0 || strcmp(style, "wall/gran/local") == 0)
-      return true;
-  }
+    if (modify->fix[f] && liquid::reads_contact_distance_factor(modify->fix[f]->style)) return true;
+  for (int c = 0; c < modify->ncompute; ++c)
+    if (liquid::reads_contact_distance_factor(modify->compute[c]->style)) return true;
   return false;
 }
 
@@ -448,9 +441,8 @@ void FixLiquidBridge::init() {
   // the ghost cutoff (Neighbor::init, after this) is sized for this factor:
   // the working reach may grow up to it during the run
   reach_.start_run(neighbor->contactDistanceFactor);
-  using ReachMode = liquid::LiquidBridgeSettings::ReachMode;
-  reach_follows_bridges_ = settings_.reach_mode == ReachMode::Bridges ||
-                           (settings_.reach_mode == ReachMode::Auto && !contact_distance_read_elsewhere());
+  reach_follows_bridges_ =
+      liquid::reach_follows_bridges(settings_.reach_mode, contact_distance_read_elsewhere());
   contact_->prepare_tables(reach_.rmin(), reach_.rmax());
   table_nodes_at_init_ = built_table_nodes();
   check_contacts_ = getenv("LIQUID_FIX_CHECK_CONTACTS") != nullptr;
@@ -511,10 +503,7 @@ void FixLiquidBridge::post_run() {
             neighbor->contactDistanceFactor, reach_.volume() > 0.0 ? reach_.volume() :
             settings_.max_bridge_volume, reach_.limit(), settings_.max_bridge_volume,
             reach_.widenings());
-    using ReachMode = liquid::LiquidBridgeSettings::ReachMode;
-    const ReachMode mode = settings_.reach_mode;
-    fprintf(screen, "fix liquid/bridge: reach %s: %s\n",
-            mode == ReachMode::Auto ? "auto" : mode == ReachMode::Bridges ? "bridges" : "max_bridge_volume",
+    fprintf(screen, "fix liquid/bridge: reach %s: %s\n", settings_.reach_name(),
             reach_follows_bridges_ ? "follows the bridges" : "max_bridge_volume's throughout");
   }
   if (!ledger_.initialized || !pair_) {

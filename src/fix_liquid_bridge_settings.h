@@ -38,6 +38,12 @@ struct LiquidBridgeSettings {
   /// (doc/fix_liquid_bridge.md, "Neighbour list").
   enum class ReachMode { Auto, Bridges, MaxBridgeVolume };
   ReachMode reach_mode = ReachMode::Auto;
+  /// The `reach` value as the deck writes it.
+  const char* reach_name() const {
+    return reach_mode == ReachMode::Auto      ? "auto"
+           : reach_mode == ReachMode::Bridges ? "bridges"
+                                              : "max_bridge_volume";
+  }
 
   /// One keyword of the table: its name and how many words follow it.
   struct Keyword {

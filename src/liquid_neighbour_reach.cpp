@@ -8,6 +8,11 @@
 
 namespace liquid {
 
+bool reads_contact_distance_factor(const std::string& style) {
+  return style.compare(0, 9, "wall/gran") == 0 || style == "pair/gran/local" ||
+         style == "wall/gran/local";
+}
+
 double NeighbourReach::size_for(double max_bridge_volume, double rmin, double rmax,
                                 double theta_max, double skin) {
   rmin_ = rmin;

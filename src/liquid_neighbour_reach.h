@@ -7,10 +7,28 @@
 // LIGGGHTS' factor from them. No LIGGGHTS here.
 #pragma once
 
+#include <string>
+
 #include "capillary/contact_network.h"
+#include "fix_liquid_bridge_settings.h"
 #include "liquid_bridge_contact.h"
 
 namespace liquid {
+
+/// Whether a LIGGGHTS fix or compute of this style reads the same
+/// contact_distance_factor as the pair loop: fix wall/gran (mesh and
+/// primitive walls treat a grain within (factor - 1) R as near: contact
+/// history, surfacesClose) and compute pair/gran/local, wall/gran/local (list
+/// the pairs within it). With any of them a working reach would change what
+/// they do.
+bool reads_contact_distance_factor(const std::string& style);
+
+/// `reach`: whether the working reach follows the bridges (`bridges`, or
+/// `auto` where no style of the deck reads the factor).
+inline bool reach_follows_bridges(LiquidBridgeSettings::ReachMode mode, bool factor_read_elsewhere) {
+  using ReachMode = LiquidBridgeSettings::ReachMode;
+  return mode == ReachMode::Bridges || (mode == ReachMode::Auto && !factor_read_elsewhere);
+}
 
 class NeighbourReach {
  public:

@@ -60,6 +60,8 @@ U_FORMATION = ("gtest", "FormationDraw.*")
 U_BALANCE = ("gtest", "LiquidBalance.*")
 U_TABLE_SCAN = ("gtest", "LaplaceTableTest.VolumeScan*")
 U_REACH = ("gtest", "Reach.*")
+U_REACH_MODE = ("gtest", "ReachMode.*")
+REACH_AUTO = ("pytest", "test_pair_loop.py", "reach_auto")
 EVENTS_SPARSE = ("pytest", "test_conservation.py", "events_sent")
 
 MS = "src/capillary/migration_stages.cpp"
@@ -236,6 +238,10 @@ MUTATIONS = [
      "  const double V = std::exp(next) * scan.R * scan.R * scan.R;",
      "  const double V = std::exp(scan.point_L) * scan.R * scan.R * scan.R;",
      [U_TABLE_SCAN]),
+    ("reach_auto_ignores_walls", NR,
+     '  return style.compare(0, 9, "wall/gran") == 0 || style == "pair/gran/local" ||',
+     '  return style == "pair/gran/local" ||',
+     [U_REACH_MODE, REACH_AUTO]),
     ("sparse_rows_leave_stale_ghost_rows", EXC,
      "    zero_rows(next, k);\n", "    (void)next;\n",
      [EVENTS_SPARSE]),

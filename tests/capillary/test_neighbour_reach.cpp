@@ -81,4 +81,28 @@ TEST_F(Reach, WideningGrowsAndCountsAndTheStagesSeeTheWorkingVolume) {
   EXPECT_EQ(reach.volume(), 0.0);
 }
 
+// `reach auto` follows the bridges unless a style that reads LIGGGHTS'
+// contact_distance_factor is defined: every fix wall/gran variant and the
+// pair/gran/local computes; other styles (mesh/surface, wedge/periodic,
+// liquid/bridge/local) do not count. `bridges` and `max_bridge_volume` say
+// it themselves.
+TEST(ReachMode, AutoFollowsTheBridgesUnlessTheFactorIsReadElsewhere) {
+  using namespace liquid;
+  for (const char* style : {"wall/gran", "wall/gran/hertz/history", "pair/gran/local",
+                            "wall/gran/local"})
+    EXPECT_TRUE(reads_contact_distance_factor(style)) << style;
+  for (const char* style : {"mesh/surface", "wedge/periodic", "liquid/bridge/local", "gravity",
+                            "wall", "pair/local"})
+    EXPECT_FALSE(reads_contact_distance_factor(style)) << style;
+  using ReachMode = LiquidBridgeSettings::ReachMode;
+  EXPECT_TRUE(reach_follows_bridges(ReachMode::Auto, false));
+  EXPECT_FALSE(reach_follows_bridges(ReachMode::Auto, true));
+  EXPECT_TRUE(reach_follows_bridges(ReachMode::Bridges, true));
+  EXPECT_FALSE(reach_follows_bridges(ReachMode::MaxBridgeVolume, false));
+  LiquidBridgeSettings s;
+  EXPECT_STREQ(s.reach_name(), "auto");
+  s.reach_mode = ReachMode::MaxBridgeVolume;
+  EXPECT_STREQ(s.reach_name(), "max_bridge_volume");
+}
+
 }  // namespace
