@@ -22,13 +22,17 @@ inline double contact_star(const WillettFit& fit, double L) {
 }
 
 // ln F* = f1 - f2 exp(f3 ln S+ + f4 (ln S+)^2)  (doc/physics.md section 1).
+// Far outside the fit's range (e.g. V* ~ 1e-9 at 67 deg) f2 turns negative
+// and the gap term would raise F* above its contact value, without bound:
+// there the contact value exp(f1) is taken (doc/capillary_willett.md, "Range").
 inline double gap_star(const WillettFit& fit, double L, double lnS) {
   const double L2 = L * L;
   const double f1 = cubic_in_L(fit.f1, L, L2);
   const double f2 = quadratic_in_L(fit.f2, L, L2);
   const double f3 = cubic_in_L(fit.f3, L, L2);
   const double f4 = quadratic_in_L(fit.f4, L, L2);
-  return std::exp(f1 - f2 * std::exp(f3 * lnS + f4 * (lnS * lnS)));
+  const double drop = f2 * std::exp(f3 * lnS + f4 * (lnS * lnS));
+  return std::exp(f1 - (drop > 0.0 ? drop : 0.0));
 }
 
 // F = 2 pi R gamma F*, V* = V / R^3, S+ = (s/2) sqrt(R/V)  (doc/physics.md

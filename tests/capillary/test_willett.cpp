@@ -134,6 +134,24 @@ TEST(WillettFullFit, ContinuousAtContactAndOverlapUsesContactValue) {
                    fit.contact_dimensionless_force(std::log(V / 1e-9)));
 }
 
+// fuzz_single_bridge's case: V* ~ 1e-9 at 67 deg, far outside the fit,
+// where f2 < 0 would make the force at a gap infinite: it is the contact
+// value there, and finite at every gap.
+TEST(WillettFullFit, FarOutsideTheFitTheForceStaysAtMostTheContactValue) {
+  const BridgeParams p{0.0070421306368272834, 0.0084621447377127793, 1.1756634456910311,
+                       0.39971038012935961};
+  const double V = 4.5424394471191267e-16;
+  const double contact = willett_force(p, V, 0.0);
+  ASSERT_TRUE(std::isfinite(contact) && contact > 0.0);
+  for (double s : {1e-12, 1.4774541629537042e-08, 1e-7, 1e-6, 1e-5}) {
+    const double F = willett_force(p, V, s);
+    EXPECT_TRUE(std::isfinite(F)) << s;
+    EXPECT_GE(F, 0.0) << s;
+    EXPECT_LE(F, contact) << s;
+  }
+  EXPECT_EQ(willett_force(p, V, 1.4774541629537042e-08), contact);
+}
+
 TEST(WillettFullFit, FitObjectMatchesFreeFunction) {
   const BridgeParams p{0.8e-3, 0.9e-3, 0.35, 0.05};
   const WillettFit fit(p.theta);
