@@ -61,6 +61,7 @@ U_BALANCE = ("gtest", "LiquidBalance.*")
 U_TABLE_SCAN = ("gtest", "LaplaceTableTest.VolumeScan*")
 U_REACH = ("gtest", "Reach.*")
 U_REACH_MODE = ("gtest", "ReachMode.*")
+U_WILLETT = ("gtest", "WillettFullFit.*")
 REACH_AUTO = ("pytest", "test_pair_loop.py", "reach_auto")
 EVENTS_SPARSE = ("pytest", "test_conservation.py", "events_sent")
 
@@ -238,6 +239,9 @@ MUTATIONS = [
      "  const double V = std::exp(next) * scan.R * scan.R * scan.R;",
      "  const double V = std::exp(scan.point_L) * scan.R * scan.R * scan.R;",
      [U_TABLE_SCAN]),
+    ("willett_gap_term_unbounded", "src/capillary/willett.cpp",
+     "  return std::exp(f1 - (drop > 0.0 ? drop : 0.0));", "  return std::exp(f1 - drop);",
+     [U_WILLETT]),
     ("reach_auto_ignores_walls", NR,
      '  return style.compare(0, 9, "wall/gran") == 0 || style == "pair/gran/local" ||',
      '  return style == "pair/gran/local" ||',
