@@ -666,6 +666,9 @@ class LaplaceTable::GapSlice {
            double s)
       : n0_(n0), n1_(n1), t_(t), R_(R), s_R_(s * inv_R), scale_(-gamma * inv_R),
         nv_(std::min(n0->nv, n1->nv)) {}
+  explicit GapSlice(const Slice& k)
+      : n0_(k.n0), n1_(k.n1), t_(k.t), R_(k.R), s_R_(k.s_R), scale_(k.scale), nv_(k.nv) {}
+  Slice kept() const { return Slice{n0_, n1_, t_, R_, s_R_, scale_, nv_}; }
 
   bool valid() const { return nv_ >= 2; }
   double s_R() const { return s_R_; }
@@ -700,8 +703,10 @@ class LaplaceTable::GapSlice {
   }
 
   // Pressure [Pa] at L and, if slope, dP/dL at fixed gap; false if the gap
-  // is at or beyond rupture there.
-  bool pressure(double L, double* P, double* slope) const {
+  // is at or beyond rupture there. If floor: an L below which the bridge
+  // surely exists down to (L itself where that is not known): s_max falls
+  // at most at its L-slope here over a step that short, taken twice.
+  bool pressure(double L, double* P, double* slope, double* floor = nullptr) const {
     const Cell c = cell(L);
     const VolumeRow* r0 = &n0_->rows[c.i];
     const VolumeRow* r1 = &n1_->rows[c.i];
@@ -723,6 +728,10 @@ class LaplaceTable::GapSlice {
       k.dx_dL = 0.0;
       k.scale *= std::exp(-0.5 * c.extra);
       k.clamped = true;
+    }
+    if (floor) {
+      *floor = L;
+      if (!k.clamped && k.dsmax > 0.0 && s_R_ < k.smax) *floor = L - 0.5 * (k.smax - s_R_) / k.dsmax;
     }
     // Values and w-slopes at gap nodes j, j + 1, interpolated in L (Basis)
     // and differentiated in L (BasisSlope).
@@ -836,6 +845,9 @@ namespace {
 // error is ~1e-16.
 constexpr double kLastStep = 1e-8;
 
+// The longest step in L an estimate (VolumeScan::estimate) takes.
+constexpr double kEstimateStep = 0.05;
+
 // How far outside the kept range of P over the rows above the root cell a
 // target must lie for that cell to bracket it (VolumeScan).
 double kept_range_margin(const LaplaceTable::VolumeScan& scan) {
@@ -847,6 +859,7 @@ double kept_range_margin(const LaplaceTable::VolumeScan& scan) {
 // step: the same numbers, without resolving the radius ratio and the gap
 // (M1's later passes). 0 where that is not the case.
 double kept_root(const LaplaceTable::VolumeScan& scan, double pressure, double* dvolume_dpressure) {
+  if (!scan.valid) return 0.0;
   const double margin = kept_range_margin(scan);
   if (!(pressure < scan.p_min - margin || pressure > scan.p_max + margin)) return 0.0;  // (and NaN)
   const double f_upper = scan.p_upper - pressure, f_lower = scan.p_lower - pressure;
@@ -859,7 +872,95 @@ double kept_root(const LaplaceTable::VolumeScan& scan, double pressure, double* 
   return V;
 }
 
+// The rising branch (doc/capillary_young_laplace.md, "M1's passes"): up to
+// kSingleTurnAngle, P(L) at a fixed gap turns at most once, and only at a
+// minimum (PressureAtAFixedGapTurnsAtMostOnce). So where P rises at a root,
+// it rises from there to the top of the range: that root is the largest one,
+// the one the scan from the top finds. A Newton that converges to a root
+// where dP/dL > 0, inside the range and where the bridge exists, needs no
+// grid rows.
+bool on_rising_branch(double L, double slope, double floor, double L_bottom, double L_top,
+                      double next) {
+  return slope > 0.0 && next >= L_bottom && next <= L_top && next >= floor &&
+         std::fabs(next - L) < kLastStep;
+}
+
+// kept_root() on the rising branch: the Newton step from the kept point is
+// the last one and lands where that point's root is the largest.
+double rising_kept_root(const LaplaceTable::VolumeScan& scan, double pressure, double L_bottom,
+                        double L_top, double* dvolume_dpressure) {
+  if (!scan.has_point || !(scan.point_slope > 0.0)) return 0.0;
+  const double next = scan.point_L + (pressure - scan.point_P) / scan.point_slope;
+  if (!on_rising_branch(scan.point_L, scan.point_slope, scan.point_floor, L_bottom, L_top, next))
+    return 0.0;  // (and NaN)
+  const double V = std::exp(next) * scan.R * scan.R * scan.R;
+  if (dvolume_dpressure) *dvolume_dpressure = V / scan.point_slope;
+  return V;
+}
+
 }  // namespace
+
+// Newton on the rising branch from L (on_rising_branch): the root's volume,
+// or 0 where it does not get there within a few evaluations (the scan then
+// decides). Every evaluation is kept in `scan` as its point.
+double LaplaceTable::rising_root(const GapSlice& g, double pressure, double L, VolumeScan* scan,
+                                 double* dvolume_dpressure) const {
+  constexpr int kRisingEvaluations = 6;
+  const double L_bottom = std::log(kMinVolume), L_top = std::log(kMaxVolume);
+  double lo = L_bottom, hi = L_top;  // the root lies above lo and below hi
+  for (int it = 0; it < kRisingEvaluations && L >= lo && L <= hi; ++it) {
+    double P = 0.0, slope = 0.0, floor = L;
+    if (!g.pressure(L, &P, &slope, &floor) || !(slope > 0.0)) return 0.0;
+    scan->has_point = true;
+    scan->point_L = L;
+    scan->point_P = P;
+    scan->point_slope = slope;
+    scan->point_floor = floor;
+    scan->R = g.R();
+    const double f = P - pressure;
+    if (f < 0.0) lo = L; else hi = L;  // (rising: the root lies above where f < 0)
+    const double next = L - f / slope;
+    if (on_rising_branch(L, slope, floor, L_bottom, L_top, next)) {
+      const double R = g.R(), V = std::exp(next) * R * R * R;
+      if (dvolume_dpressure) *dvolume_dpressure = V / slope;
+      return V;
+    }
+    L = next;
+  }
+  return 0.0;
+}
+
+// VolumeScan::estimate on the rising branch: one evaluation at L and the
+// end of its Newton step (0 where P does not rise there: the exact call
+// then decides).
+double LaplaceTable::rising_estimate(const GapSlice& g, double pressure, double L, VolumeScan* scan,
+                                     double* dvolume_dpressure) const {
+  double P = 0.0, slope = 0.0, floor = L;
+  if (!g.pressure(L, &P, &slope, &floor) || !(slope > 0.0)) return 0.0;
+  // With a kept point (at this gap), the curvature from the two slopes
+  // takes the step to second order: its error falls from the square of the
+  // step to about that times the distance between the points.
+  const double h = (pressure - P) / slope;
+  // A long step may cross P's minimum (where, below it, no bridge holds
+  // this suction: the bridge ruptures): the exact call decides.
+  if (!(std::fabs(h) <= kEstimateStep)) return 0.0;
+  double curvature = 0.0;  // d2P/dL2 / (dP/dL)
+  if (scan->has_point && scan->point_L != L)
+    curvature = (slope - scan->point_slope) / ((L - scan->point_L) * slope);
+  const double next = L + h - 0.5 * curvature * h * h;
+  scan->has_point = true;
+  scan->point_L = L;
+  scan->point_P = P;
+  scan->point_slope = slope;
+  scan->point_floor = floor;
+  scan->R = g.R();
+  // (below the floor the bridge may not exist at this pressure: the exact
+  // call decides, as it does outside the range)
+  if (!(next >= std::log(kMinVolume) && next <= std::log(kMaxVolume) && next >= floor)) return 0.0;
+  const double R = g.R(), V = std::exp(next) * R * R * R;
+  if (dvolume_dpressure) *dvolume_dpressure = V / slope;
+  return V;
+}
 
 double LaplaceTable::volume(const BridgeParams& p, double pressure, double separation,
                             double* dvolume_dpressure) const {
@@ -875,16 +976,39 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
   // first sign change of f = P(L) - pressure (or a turn of P inside a cell
   // that crosses the target), then solve in that cell by Newton on the
   // interpolant with its analytic derivative, kept inside the bracket.
-  if (scan && scan->valid && scan->has_point) {
-    const double V = kept_root(*scan, pressure, dvolume_dpressure);
+  const double L_bottom = std::log(kMinVolume), L_top = std::log(kMaxVolume);
+  if (scan && scan->has_point) {
+    const double V = single_turn_ ? rising_kept_root(*scan, pressure, L_bottom, L_top, dvolume_dpressure)
+                                  : kept_root(*scan, pressure, dvolume_dpressure);
     if (V > 0.0) return V;
   }
   if (dvolume_dpressure) *dvolume_dpressure = 0.0;
   if (!std::isfinite(pressure)) return 0.0;
-  const GapSlice g = slice(p, separation);
+  // (resolved once per scan: the radii and the gap do not change)
+  const GapSlice g = scan && scan->slice.n0 ? GapSlice(scan->slice) : slice(p, separation);
+  if (scan && !scan->slice.n0) scan->slice = g.kept();
   if (!g.valid()) return 0.0;
+  if (single_turn_ && scan) {  // the rising branch from the kept point or the hint
+    double start = HUGE_VAL;
+    if (scan->has_point && scan->point_slope > 0.0) {
+      start = scan->point_L + (pressure - scan->point_P) / scan->point_slope;
+      if (on_rising_branch(scan->point_L, scan->point_slope, scan->point_floor, L_bottom, L_top,
+                           start)) {  // (what rising_kept_root takes, with its radius)
+        const double R = g.R(), V = std::exp(start) * R * R * R;
+        if (dvolume_dpressure) *dvolume_dpressure = V / scan->point_slope;
+        return V;
+      }
+    } else if (!scan->has_point && scan->hint_volume > 0.0) {
+      const double R = g.R();
+      start = std::log(scan->hint_volume / (R * R * R));
+    }
+    if (start >= L_bottom && start <= L_top) {
+      const double V = scan->estimate ? rising_estimate(g, pressure, start, scan, dvolume_dpressure)
+                                      : rising_root(g, pressure, start, scan, dvolume_dpressure);
+      if (V > 0.0) return V;
+    }
+  }
   constexpr int kBottomRow = kVolumeMargin, kTopRow = kVolumeMargin + kVolumeNodes - 1;
-  const double L_bottom = std::log(kMinVolume), L_top = std::log(kMaxVolume);
   // f and dP/dL at L, or at grid row `row` (>= 0) whose L it is; P itself
   // in *P_at if given.
   auto excess = [&](double L, int row, double* f, double* slope, double* P_at) {
@@ -1106,6 +1230,8 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
       scan->point_L = L;
       scan->point_P = P_at;
       scan->point_slope = d;
+      scan->point_floor = L;  // (not known here: rising_kept_root steps down from it only by a new evaluation)
+      scan->R = g.R();
     }
     if (f == 0.0) break;
     if ((f < 0.0) == lo_negative) lo = L; else hi = L;

@@ -63,6 +63,16 @@ class LaplaceTable {
   /// last-step size, as the Newton itself would (the same root of the same
   /// interpolant, to round-off: doc/capillary_young_laplace.md, "M1's
   /// passes").
+  struct Node;
+  /// One bridge's gap slice as volume() resolves it from the radii and the
+  /// gap (the radius-ratio nodes and their weight, the radius, the scaled
+  /// gap): a VolumeScan keeps it, the gap being the same from call to call.
+  struct Slice {
+    const Node* n0 = nullptr;  // (nullptr: not resolved yet)
+    const Node* n1 = nullptr;
+    double t = 0.0, R = 0.0, s_R = 0.0, scale = 0.0;
+    int nv = 0;
+  };
   struct VolumeScan {
     bool valid = false;
     int row = 0;                 // the root cell's upper row
@@ -71,12 +81,21 @@ class LaplaceTable {
     double p_lower = 0.0, slope_lower = 0.0;  // ... at row - 1
     bool has_point = false;      // (independent of valid: both hold for one gap)
     double point_L = 0.0, point_P = 0.0, point_slope = 0.0;
+    double point_floor = 0.0;    // the bridge exists from there to point_L (at this gap)
     double L_lower = 0.0, L_upper = 0.0, R = 0.0;  // the root cell's rows' L; the radius
     /// Set by the caller before a fresh scan: a volume [m^3] near the root
     /// (M1: the bridge's volume from the last solve; 0: none). Up to
     /// kSingleTurnAngle its cell is tried first (two grid rows instead of
     /// the rows from the top down), and the Newton starts there.
     double hint_volume = 0.0;
+    /// Set by the caller for an estimate (M1's first two passes, whose
+    /// sums only steer the root find): up to kSingleTurnAngle, on the rising
+    /// branch, one evaluation and the end of its Newton step, instead of the
+    /// Newton run to its last step. Its error is of the order of the square
+    /// of that step. The point evaluated is kept as for an exact call.
+    bool estimate = false;
+    /// The slice of the first call (reset it with the scan, for a new gap).
+    Slice slice;
   };
   /// Contact angles up to which P(L) at a fixed gap turns at most once over
   /// the table's volume range (tested on a fine grid: PressureAtAFixedGap-
@@ -102,9 +121,8 @@ class LaplaceTable {
   /// Largest tabulated radius ratio R2/R1 (larger ratios are clamped).
   static constexpr double kMaxRadiusRatio = 3.0;
 
-  /// Dimensionless contents of one radius-ratio node (exposed for tests and
-  /// diagnostics). Lengths in units of R = effective_radius.
-  struct Node;
+  /// (Node: the dimensionless contents of one radius-ratio node, exposed
+  /// for tests and diagnostics; lengths in units of R = effective_radius.)
   struct Lookup;
   class GapSlice;
 
@@ -139,6 +157,10 @@ class LaplaceTable {
   int locate_ratio(const BridgeParams& p, Lookup* out) const;
   bool locate(const BridgeParams& p, double volume, Lookup* out) const;
   GapSlice slice(const BridgeParams& p, double separation) const;
+  double rising_root(const GapSlice& g, double pressure, double L, VolumeScan* scan,
+                     double* dvolume_dpressure) const;
+  double rising_estimate(const GapSlice& g, double pressure, double L, VolumeScan* scan,
+                         double* dvolume_dpressure) const;
 
   double theta_;
   bool single_turn_;  // theta_ <= kSingleTurnAngle

@@ -34,6 +34,25 @@ double newton_root(const std::function<ValueAndSlope(double)>& f, SuctionBracket
   return r;
 }
 
+namespace {
+
+// Whether f at x ends the search at x: at most 0 (holding at most the
+// total) and within the tolerance of the root by the slope there. f falls
+// with x, is convex and jumps only downwards, so it lies above its tangent
+// at x to the left of x: f > 0 from x - tolerance on down, the root is in
+// (x - tolerance, x].
+bool ends_the_search(const ValueAndSlope& v, double tolerance) {
+  return v.f <= 0.0 && v.f >= tolerance * v.df;  // (df < 0: f >= -|df| tolerance)
+}
+
+// A Newton step from the side holding too much shorter than this is the
+// last (as in the bridges' own solve, LaplaceTable::volume): f being smooth
+// there, the root lies within about its square of where it lands; it is
+// taken half a tolerance further, where ends_the_search usually holds.
+constexpr double kLastNewtonStep = 1e-8;
+
+}  // namespace
+
 double newton_root_from(const std::function<ValueAndSlope(double)>& f, SuctionBracket b,
                         double x, ValueAndSlope v, double tolerance, int* evaluations) {
   int calls = 0;
@@ -49,11 +68,20 @@ double newton_root_from(const std::function<ValueAndSlope(double)>& f, SuctionBr
       b.f_hi = v.f;
     }
     if (b.hi - b.lo <= tolerance) break;
+    if (ends_the_search(v, tolerance)) {
+      b.hi = x;
+      break;
+    }
     double step = (v.df < 0.0 && std::isfinite(v.df)) ? -v.f / v.df : HUGE_VAL;
     // A step within the tolerance: go just across the root, so that the
-    // bracket closes from both sides (always taken: it ends the search).
-    const bool last = std::fabs(step) < 0.5 * tolerance;
+    // bracket closes from both sides (always taken: it ends the search);
+    // the last one from the side holding too much: half a tolerance beyond.
+    bool last = std::fabs(step) < 0.5 * tolerance;
     if (last) step = (step >= 0.0 ? 0.5 : -0.5) * tolerance;
+    else if (step > 0.0 && step < kLastNewtonStep) {
+      step += 0.5 * tolerance;
+      last = true;
+    }
     const double newton = x + step;
     dx_old = dx;
     // Bisection where Newton leaves the bracket or slows down (f jumps
@@ -83,6 +111,11 @@ BracketResult solve_suction_root(const std::function<ValueAndSlope(double)>& f, 
   double cap = 0.05;  // the longest step: 0.05, doubling
   const bool up = v.f > 0.0;  // too much liquid held: more suction
   for (;;) {
+    if (ends_the_search(v, tolerance)) {
+      root = x;
+      if (evaluations) *evaluations = calls;
+      return BracketResult::Found;
+    }
     if (up ? v.f <= 0.0 : v.f > 0.0) break;  // the sign changed: bracketed
     if (up && x >= x_max) {
       if (evaluations) *evaluations = calls;
@@ -99,6 +132,7 @@ BracketResult solve_suction_root(const std::function<ValueAndSlope(double)>& f, 
     double step = (v.df < 0.0 && std::isfinite(v.df)) ? -v.f / v.df : (up ? cap : -cap);
     if (std::fabs(step) > cap || (up ? step <= 0.0 : step >= 0.0)) step = up ? cap : -cap;
     if (std::fabs(step) < 0.5 * tolerance) step = (up ? 0.5 : -0.5) * tolerance;
+    else if (up && step < kLastNewtonStep) step += 0.5 * tolerance;  // (newton_root_from)
     x = up ? std::min(x + step, x_max) : std::max(x + step, x_min);
     v = f(x);
     ++calls;

@@ -70,6 +70,29 @@ SuctionResult SuctionStage::solve_step(std::vector<Contact>& contacts, const Gra
   return result;
 }
 
+namespace {
+
+// Newton steps from x0 over estimated passes of `excess` (SuctionStage::
+// solve_pressure): at x0 and at its Newton step; the second one's Newton
+// step is the start of the root find. A step that is not finite, or longer
+// than the walk's first (0.05), or leaves [x_min, x_max], ends it there; a
+// first step too short to matter needs no second pass.
+template <class Excess>
+double estimated_start(Excess& excess, double x0, double x_min, double x_max) {
+  double x = x0;
+  for (int pass = 0; pass < 2; ++pass) {
+    const ValueAndSlope v = excess(x);
+    const double step = -v.f / v.df;
+    if (!(v.df < 0.0) || !std::isfinite(step) || std::fabs(step) > 0.05) return x;
+    const double next = std::min(std::max(x + step, x_min), x_max);
+    if (std::fabs(next - x) < 1e-9) return next;
+    x = next;
+  }
+  return x;
+}
+
+}  // namespace
+
 // A bracketed, safeguarded Newton iteration (solve_suction_root) from the
 // last pressure, with the slope sum_i dV_i/dP * dP/dx, one sum over the
 // processors per iteration over the step's contacts.
@@ -86,18 +109,20 @@ double SuctionStage::solve_pressure(const std::vector<Contact>& contacts, const 
   // from pass to pass (LaplaceTable::VolumeScan: the same volumes, to
   // round-off), started afresh in the first pass
   trial_scans_.resize(contacts.size());
-  bool first_pass = true;
+  bool first_pass = true, estimate = false;
   auto excess = [&](double x) {  // liquid held at x minus the total, and d/dx
     const double P = -scale * std::exp(x);
     double sums[2] = {0.0, 0.0};
     for (size_t k = 0; k < contacts.size(); ++k) {
       const Contact& c = contacts[k];
       double V = 0.0, dVdP = 0.0;
+      LaplaceTable::VolumeScan& scan = trial_scans_[k];
       if (first_pass) {  // a fresh scan, with the bridge's volume as its hint
-        LaplaceTable::VolumeScan& scan = trial_scans_[k];
         scan.valid = scan.has_point = false;
+        scan.slice.n0 = nullptr;  // (a new gap)
         scan.hint_volume = *c.volume;
       }
+      scan.estimate = estimate;
       if (*c.volume > 0.0 || c.gap < 0.0) {  // (the list's rule, to round-off)
         V = suction_volume(c, P, &dVdP, &trial_scans_[k]);
         sums[0] += c.ends() * V;
@@ -108,14 +133,24 @@ double SuctionStage::solve_pressure(const std::vector<Contact>& contacts, const 
     first_pass = false;
     exchange_.sum(sums, 2);
     ++evaluations_;
-    trial_x_ = x;
+    trial_x_ = estimate ? NAN : x;  // (an estimate's volumes are never set)
     return ValueAndSlope{sums[0] - total, sums[1] * P};  // dP/dx = P
   };
   const double x_min = std::log(1e-3), x_max = std::log(1e6);
   double x0 = last_pressure < 0.0 ? std::log(-last_pressure / scale) : std::log(10.0);
   x0 = std::min(std::max(x0, x_min), x_max);
-  double x = x0;
   trial_valid_ = false;
+  // Two estimated passes steer the start (doc/capillary_young_laplace.md,
+  // "M1's passes"): at the last root, and at its Newton step. Their sums
+  // are only as exact as the square of each bridge's Newton step; the root
+  // find itself starts afresh at the second one's Newton step, with exact
+  // passes only.
+  if (last_pressure < 0.0) {
+    estimate = true;
+    x0 = estimated_start(excess, x0, x_min, x_max);
+    estimate = false;
+  }
+  double x = x0;
   switch (solve_suction_root(excess, x0, x_min, x_max, total, kTolerance, x)) {
     case BracketResult::Found:
     case BracketResult::HoldsLess:  // the rest waits as film
