@@ -885,6 +885,27 @@ bool on_rising_branch(double L, double slope, double floor, double L_bottom, dou
          std::fabs(next - L) < kLastStep;
 }
 
+// The volume at L from a point (L_ref, V_ref) of the same bridge and gap,
+// exactly: V_ref exp(L - L_ref) for a step below the Newton's last (where
+// 1 + d + d^2 / 2 is exp(d) to round-off), else exp(L) R^3. V_ref = 0: no
+// such point. (The rising branch keeps its points' volumes, so that its
+// last steps and M1's later passes need no exp.)
+inline double volume_from(double L_ref, double V_ref, double L, double R) {
+  const double d = L - L_ref;
+  if (V_ref > 0.0 && std::fabs(d) < kLastStep) return V_ref * (1.0 + d * (1.0 + 0.5 * d));
+  return std::exp(L) * R * R * R;
+}
+
+// The same for an estimate (VolumeScan::estimate), whose own error is of the
+// order of the square of its step: exp's Taylor polynomial to the fourth
+// order (its rest, d^5 / 120, is below that error) up to |d| = 0.1.
+inline double estimated_volume_from(double L_ref, double V_ref, double L, double R) {
+  const double d = L - L_ref;
+  if (V_ref > 0.0 && std::fabs(d) <= 0.1)
+    return V_ref * (1.0 + d * (1.0 + d * (0.5 + d * (1.0 / 6.0 + d * (1.0 / 24.0)))));
+  return std::exp(L) * R * R * R;
+}
+
 // kept_root() on the rising branch: the Newton step from the kept point is
 // the last one and lands where that point's root is the largest.
 double rising_kept_root(const LaplaceTable::VolumeScan& scan, double pressure, double L_bottom,
@@ -893,9 +914,21 @@ double rising_kept_root(const LaplaceTable::VolumeScan& scan, double pressure, d
   const double next = scan.point_L + (pressure - scan.point_P) / scan.point_slope;
   if (!on_rising_branch(scan.point_L, scan.point_slope, scan.point_floor, L_bottom, L_top, next))
     return 0.0;  // (and NaN)
-  const double V = std::exp(next) * scan.R * scan.R * scan.R;
+  const double V = volume_from(scan.point_L, scan.point_V, next, scan.R);
   if (dvolume_dpressure) *dvolume_dpressure = V / scan.point_slope;
   return V;
+}
+
+// Keeps an evaluated point of the rising branch in `scan`, with its volume.
+void keep_point(LaplaceTable::VolumeScan* scan, double L, double V, double P, double slope,
+                double floor, double R) {
+  scan->has_point = true;
+  scan->point_L = L;
+  scan->point_V = V;
+  scan->point_P = P;
+  scan->point_slope = slope;
+  scan->point_floor = floor;
+  scan->R = R;
 }
 
 }  // namespace
@@ -903,28 +936,26 @@ double rising_kept_root(const LaplaceTable::VolumeScan& scan, double pressure, d
 // Newton on the rising branch from L (on_rising_branch): the root's volume,
 // or 0 where it does not get there within a few evaluations (the scan then
 // decides). Every evaluation is kept in `scan` as its point.
-double LaplaceTable::rising_root(const GapSlice& g, double pressure, double L, VolumeScan* scan,
-                                 double* dvolume_dpressure) const {
+double LaplaceTable::rising_root(const GapSlice& g, double pressure, double L, double L_ref,
+                                 double V_ref, VolumeScan* scan, double* dvolume_dpressure) const {
   constexpr int kRisingEvaluations = 6;
   const double L_bottom = std::log(kMinVolume), L_top = std::log(kMaxVolume);
   double lo = L_bottom, hi = L_top;  // the root lies above lo and below hi
   for (int it = 0; it < kRisingEvaluations && L >= lo && L <= hi; ++it) {
     double P = 0.0, slope = 0.0, floor = L;
     if (!g.pressure(L, &P, &slope, &floor) || !(slope > 0.0)) return 0.0;
-    scan->has_point = true;
-    scan->point_L = L;
-    scan->point_P = P;
-    scan->point_slope = slope;
-    scan->point_floor = floor;
-    scan->R = g.R();
+    const double V_L = volume_from(L_ref, V_ref, L, g.R());
+    keep_point(scan, L, V_L, P, slope, floor, g.R());
     const double f = P - pressure;
     if (f < 0.0) lo = L; else hi = L;  // (rising: the root lies above where f < 0)
     const double next = L - f / slope;
     if (on_rising_branch(L, slope, floor, L_bottom, L_top, next)) {
-      const double R = g.R(), V = std::exp(next) * R * R * R;
+      const double V = volume_from(L, V_L, next, g.R());
       if (dvolume_dpressure) *dvolume_dpressure = V / slope;
       return V;
     }
+    L_ref = L;
+    V_ref = V_L;
     L = next;
   }
   return 0.0;
@@ -933,7 +964,8 @@ double LaplaceTable::rising_root(const GapSlice& g, double pressure, double L, V
 // VolumeScan::estimate on the rising branch: one evaluation at L and the
 // end of its Newton step (0 where P does not rise there: the exact call
 // then decides).
-double LaplaceTable::rising_estimate(const GapSlice& g, double pressure, double L, VolumeScan* scan,
+double LaplaceTable::rising_estimate(const GapSlice& g, double pressure, double L, double L_ref,
+                                     double V_ref, VolumeScan* scan,
                                      double* dvolume_dpressure) const {
   double P = 0.0, slope = 0.0, floor = L;
   if (!g.pressure(L, &P, &slope, &floor) || !(slope > 0.0)) return 0.0;
@@ -948,16 +980,12 @@ double LaplaceTable::rising_estimate(const GapSlice& g, double pressure, double 
   if (scan->has_point && scan->point_L != L)
     curvature = (slope - scan->point_slope) / ((L - scan->point_L) * slope);
   const double next = L + h - 0.5 * curvature * h * h;
-  scan->has_point = true;
-  scan->point_L = L;
-  scan->point_P = P;
-  scan->point_slope = slope;
-  scan->point_floor = floor;
-  scan->R = g.R();
+  // (the point's own volume only where it is exact: at the reference)
+  keep_point(scan, L, L == L_ref ? V_ref : 0.0, P, slope, floor, g.R());
   // (below the floor the bridge may not exist at this pressure: the exact
   // call decides, as it does outside the range)
   if (!(next >= std::log(kMinVolume) && next <= std::log(kMaxVolume) && next >= floor)) return 0.0;
-  const double R = g.R(), V = std::exp(next) * R * R * R;
+  const double V = estimated_volume_from(L_ref, V_ref, next, g.R());
   if (dvolume_dpressure) *dvolume_dpressure = V / slope;
   return V;
 }
@@ -989,22 +1017,26 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
   if (scan && !scan->slice.n0) scan->slice = g.kept();
   if (!g.valid()) return 0.0;
   if (single_turn_ && scan) {  // the rising branch from the kept point or the hint
-    double start = HUGE_VAL;
+    double start = HUGE_VAL, L_ref = 0.0, V_ref = 0.0;  // (the start's reference volume)
     if (scan->has_point && scan->point_slope > 0.0) {
       start = scan->point_L + (pressure - scan->point_P) / scan->point_slope;
+      L_ref = scan->point_L;
+      V_ref = scan->point_V;
       if (on_rising_branch(scan->point_L, scan->point_slope, scan->point_floor, L_bottom, L_top,
                            start)) {  // (what rising_kept_root takes, with its radius)
-        const double R = g.R(), V = std::exp(start) * R * R * R;
+        const double V = volume_from(L_ref, V_ref, start, g.R());
         if (dvolume_dpressure) *dvolume_dpressure = V / scan->point_slope;
         return V;
       }
     } else if (!scan->has_point && scan->hint_volume > 0.0) {
       const double R = g.R();
-      start = std::log(scan->hint_volume / (R * R * R));
+      start = L_ref = std::log(scan->hint_volume / (R * R * R));
+      V_ref = scan->hint_volume;
     }
     if (start >= L_bottom && start <= L_top) {
-      const double V = scan->estimate ? rising_estimate(g, pressure, start, scan, dvolume_dpressure)
-                                      : rising_root(g, pressure, start, scan, dvolume_dpressure);
+      const double V =
+          scan->estimate ? rising_estimate(g, pressure, start, L_ref, V_ref, scan, dvolume_dpressure)
+                         : rising_root(g, pressure, start, L_ref, V_ref, scan, dvolume_dpressure);
       if (V > 0.0) return V;
     }
   }
@@ -1231,6 +1263,7 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
       scan->point_P = P_at;
       scan->point_slope = d;
       scan->point_floor = L;  // (not known here: rising_kept_root steps down from it only by a new evaluation)
+      scan->point_V = 0.0;    // (nor its volume: the rising branch takes exp(L) R^3)
       scan->R = g.R();
     }
     if (f == 0.0) break;

@@ -82,6 +82,7 @@ class LaplaceTable {
     bool has_point = false;      // (independent of valid: both hold for one gap)
     double point_L = 0.0, point_P = 0.0, point_slope = 0.0;
     double point_floor = 0.0;    // the bridge exists from there to point_L (at this gap)
+    double point_V = 0.0;        // exp(point_L) R^3 [m^3], kept by the rising branch (0: not kept)
     double L_lower = 0.0, L_upper = 0.0, R = 0.0;  // the root cell's rows' L; the radius
     /// Set by the caller before a fresh scan: a volume [m^3] near the root
     /// (M1: the bridge's volume from the last solve; 0: none). Up to
@@ -157,10 +158,10 @@ class LaplaceTable {
   int locate_ratio(const BridgeParams& p, Lookup* out) const;
   bool locate(const BridgeParams& p, double volume, Lookup* out) const;
   GapSlice slice(const BridgeParams& p, double separation) const;
-  double rising_root(const GapSlice& g, double pressure, double L, VolumeScan* scan,
-                     double* dvolume_dpressure) const;
-  double rising_estimate(const GapSlice& g, double pressure, double L, VolumeScan* scan,
-                         double* dvolume_dpressure) const;
+  double rising_root(const GapSlice& g, double pressure, double L, double L_ref, double V_ref,
+                     VolumeScan* scan, double* dvolume_dpressure) const;
+  double rising_estimate(const GapSlice& g, double pressure, double L, double L_ref, double V_ref,
+                         VolumeScan* scan, double* dvolume_dpressure) const;
 
   double theta_;
   bool single_turn_;  // theta_ <= kSingleTurnAngle
