@@ -59,6 +59,8 @@ U_LEDGER = ("gtest", "LiquidLedger*")
 U_FORMATION = ("gtest", "FormationDraw.*")
 U_BALANCE = ("gtest", "LiquidBalance.*")
 U_TABLE_SCAN = ("gtest", "LaplaceTableTest.VolumeScan*")
+U_TABLE_HINT = ("gtest", "LaplaceTableTest.AHint*:LaplaceTableTest.AnEstimate*")
+U_SUCTION_ROOT = ("gtest", "SuctionRoot.*")
 U_REACH = ("gtest", "Reach.*")
 U_REACH_MODE = ("gtest", "ReachMode.*")
 U_WILLETT = ("gtest", "WillettFullFit.*")
@@ -239,6 +241,26 @@ MUTATIONS = [
      "  const double V = std::exp(next) * scan.R * scan.R * scan.R;",
      "  const double V = std::exp(scan.point_L) * scan.R * scan.R * scan.R;",
      [U_TABLE_SCAN]),
+    # (the rising branch checks dP/dL > 0 at each evaluation and at the
+    # root: either one mutated alone is an equivalent mutant)
+    ("rising_branch_takes_a_falling_root", LT,
+     ("  return slope > 0.0 && next >= L_bottom && next <= L_top && next >= floor &&",
+      "    if (!g.pressure(L, &P, &slope, &floor) || !(slope > 0.0)) return 0.0;"),
+     ("  return slope != 0.0 && next >= L_bottom && next <= L_top && next >= floor &&",
+      "    if (!g.pressure(L, &P, &slope, &floor) || slope == 0.0) return 0.0;"),
+     [U_TABLE_SCAN, U_TABLE_HINT]),
+    ("rising_kept_volume_not_stepped", LT,
+     "  if (V_ref > 0.0 && std::fabs(d) < kLastStep) return V_ref * (1.0 + d * (1.0 + 0.5 * d));",
+     "  if (V_ref > 0.0 && std::fabs(d) < kLastStep) return V_ref;",
+     [U_TABLE_SCAN]),
+    ("estimate_curvature_sign", LT,
+     "  const double next = L + h - 0.5 * curvature * h * h;",
+     "  const double next = L + h + 0.5 * curvature * h * h;",
+     [U_TABLE_HINT, U_SUCTION]),
+    ("search_ends_on_the_side_holding_more", MG,
+     "  return v.f <= 0.0 && v.f >= tolerance * v.df;  // (df < 0: f >= -|df| tolerance)",
+     "  return std::fabs(v.f) <= -tolerance * v.df;",
+     [U_SUCTION_ROOT, U_SUCTION]),
     ("willett_gap_term_unbounded", "src/capillary/willett.cpp",
      "  return std::exp(f1 - (drop > 0.0 ? drop : 0.0));", "  return std::exp(f1 - drop);",
      [U_WILLETT]),

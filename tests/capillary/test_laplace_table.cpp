@@ -11,6 +11,7 @@
 #include <fstream>
 #include <random>
 #include <thread>
+#include <algorithm>
 #include <vector>
 
 #include "capillary/young_laplace.h"
@@ -289,7 +290,8 @@ TEST(LaplaceTableTest, VolumeScanGivesThePlainRootToRoundOff) {
   const double l0 = std::log(LaplaceTable::kMinVolume), l1 = std::log(LaplaceTable::kMaxVolume);
   int shortcuts = 0, calls = 0, points = 0, same_bits = 0, short_ways = 0;
   double worst_V = 0.0, worst_d = 0.0;
-  for (double theta : {0.0, 30.0 * kDeg}) {
+  // (0 and 30 deg: the rising branch and its kept point; 70 deg: the kept cell)
+  for (double theta : {0.0, 30.0 * kDeg, 70.0 * kDeg}) {
     const LaplaceTable& table = LaplaceTable::for_contact_angle(theta);
     for (int n = 0; n < 200; ++n) {
       const double r = 1.0 + 0.3 * uniform(rng);
@@ -326,7 +328,10 @@ TEST(LaplaceTableTest, VolumeScanGivesThePlainRootToRoundOff) {
         // own terms (ln V itself is ill-conditioned where dP/dV is small)
         const double eV = std::fabs((v_scan - v_plain) / (d_plain * P));
         const double ed = std::fabs(d_scan / d_plain - 1.0);
-        EXPECT_LT(root_difference(v_scan, v_plain, d_plain, P), 1.0) << "theta " << theta << " n " << n << " rel " << rel;
+        // (above kSingleTurnAngle, near a turn of P(L), the kept cell's Newton
+        // ends up to ~7e-13 of P from the plain one's: the bound is 1e-12 there)
+        const double bound = theta > LaplaceTable::kSingleTurnAngle ? 10.0 : 1.0;
+        EXPECT_LT(root_difference(v_scan, v_plain, d_plain, P), bound) << "theta " << theta << " n " << n << " rel " << rel;
         EXPECT_LT(ed, 1e-4) << "theta " << theta << " n " << n << " rel " << rel;
         worst_V = std::max(worst_V, eV);
         worst_d = std::max(worst_d, ed);
@@ -342,15 +347,18 @@ TEST(LaplaceTableTest, VolumeScanGivesThePlainRootToRoundOff) {
               calls, same_bits, worst_V, worst_d);
 }
 
-// What the hint of VolumeScan rests on: up to kSingleTurnAngle, P(L) at a
-// fixed gap has at most one interior extremum over the table's volume range
-// (sampled 1 000 times per case, 150 cases per angle, radius ratios 1-1.5);
-// the contact angles above it show two (so the hint is not used there).
-TEST(LaplaceTableTest, PressureAtAFixedGapTurnsAtMostOnce) {
+// What the hint of VolumeScan and the rising branch rest on: up to
+// kSingleTurnAngle, P(L) at a fixed gap has at most one interior extremum
+// over the table's volume range, and that one is a minimum (P falls, then
+// rises: where P rises at a root it rises up to the top of the range, so
+// that root is the largest). Sampled 1 000 times per case, 150 cases per
+// angle, radius ratios 1-1.5; the contact angles above it show two extrema
+// and maxima (so neither is used there).
+TEST(LaplaceTableTest, PressureAtAFixedGapTurnsAtMostOnceAtAMinimum) {
   std::mt19937 rng(5u);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const double l0 = std::log(LaplaceTable::kMinVolume), l1 = std::log(LaplaceTable::kMaxVolume);
-  int twice_above = 0;
+  int twice_above = 0, maxima_below = 0, minima_below = 0, maxima_above = 0;
   for (double deg : {0.0, 10.0, 30.0, 50.0, 70.0}) {
     const double theta = deg * kDeg;
     const LaplaceTable& table = LaplaceTable::for_contact_angle(theta);
@@ -367,6 +375,9 @@ TEST(LaplaceTableTest, PressureAtAFixedGapTurnsAtMostOnce) {
         if (P != 0.0 && before != 0.0 && std::fabs(P - before) > 1e-13 * std::fabs(P)) {
           const int sign = P > before ? 1 : -1;
           extrema += last_sign != 0 && sign != last_sign;
+          const bool below = theta <= LaplaceTable::kSingleTurnAngle;
+          if (last_sign == 1 && sign == -1) ++(below ? maxima_below : maxima_above);
+          if (last_sign == -1 && sign == 1) minima_below += below;
           last_sign = sign;
         }
         before = P;
@@ -378,6 +389,9 @@ TEST(LaplaceTableTest, PressureAtAFixedGapTurnsAtMostOnce) {
     }
   }
   EXPECT_GT(twice_above, 0) << "the angle above kSingleTurnAngle turned at most once too";
+  EXPECT_EQ(maxima_below, 0) << "a maximum of P(L) up to kSingleTurnAngle";
+  EXPECT_GT(minima_below, 100) << "the sample holds too few turns to say so";
+  EXPECT_GT(maxima_above, 0) << "the angle above kSingleTurnAngle showed no maximum";
 }
 
 // M1's first pass: a fresh VolumeScan with a hint (a volume near the root,
@@ -387,7 +401,7 @@ TEST(LaplaceTableTest, AHintedScanGivesThePlainRoot) {
   std::mt19937 rng(33u);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const double l0 = std::log(LaplaceTable::kMinVolume), l1 = std::log(LaplaceTable::kMaxVolume);
-  int calls = 0, kept = 0;
+  int calls = 0, kept = 0, rising = 0, hinted = 0;
   for (double deg : {0.0, 10.0, 30.0, 70.0}) {
     const double theta = deg * kDeg;
     const LaplaceTable& table = LaplaceTable::for_contact_angle(theta);
@@ -405,6 +419,15 @@ TEST(LaplaceTableTest, AHintedScanGivesThePlainRoot) {
         const double v_hint = table.volume(p, P, s, &d_hint, &scan);
         ++calls;
         kept += scan.valid;
+        // up to kSingleTurnAngle a hint starts the rising branch: no rows
+        // (a hint near the root, as M1's: the bridge's volume from its last
+        // solve; up to kSingleTurnAngle the rising branch takes most of them:
+        // not where P falls at the root, or nearly turns, as often at gaps
+        // near rupture, which this sample holds many of)
+        const bool near = theta <= LaplaceTable::kSingleTurnAngle && hint > 0.0 &&
+                          std::fabs(std::log(v_plain / hint)) < 0.05;
+        rising += near && scan.has_point && !scan.valid;
+        hinted += near;
         if (v_plain == 0.0) {
           EXPECT_EQ(v_hint, 0.0) << deg << " deg n " << n << " hint " << hint / V0;
           continue;
@@ -423,7 +446,130 @@ TEST(LaplaceTableTest, AHintedScanGivesThePlainRoot) {
       }
     }
   }
-  EXPECT_GT(kept, calls / 3);
+  EXPECT_GT(kept, calls / 10);  // (70 deg, and where the rising branch hands over)
+  EXPECT_GT(rising, hinted * 3 / 4) << "the rising branch took " << rising << " of " << hinted;
+}
+
+// A hint on the falling side of P's minimum (near rupture, where P(L) at a
+// fixed gap falls, then rises): the Newton from it finds the smaller root,
+// where P falls, which is not the largest; the rising branch refuses it and
+// the scan gives the largest, the plain call's root.
+TEST(LaplaceTableTest, AHintOnTheFallingSideStillGivesTheLargestRoot) {
+  const double l0 = std::log(LaplaceTable::kMinVolume), l1 = std::log(LaplaceTable::kMaxVolume);
+  int cases = 0;
+  for (double deg : {0.0, 30.0}) {
+    const double theta = deg * kDeg;
+    const LaplaceTable& table = LaplaceTable::for_contact_angle(theta);
+    for (double ratio : {1.0, 1.2}) {
+      const BridgeParams p{1e-3, 1e-3 * ratio, theta, 0.05};
+      const double R = effective_radius(p.R1, p.R2);
+      for (double frac : {0.3, 0.5, 0.7, 0.9}) {
+        const double s = frac * table.max_separation(p, 0.01 * R * R * R);
+        // P(L) on a fine grid: its minimum inside the range, and the smallest L that exists
+        constexpr int N = 4000;
+        auto V_at = [&](int k) { return std::exp(l0 + (l1 - l0) * k / N) * R * R * R; };
+        int k_first = -1, k_min = -1;
+        double P_min = 0.0;
+        for (int k = 0; k <= N; ++k) {
+          const double P = table.pressure(p, V_at(k), s);
+          if (P == 0.0) continue;
+          if (k_first < 0) k_first = k;
+          if (k_min < 0 || P < P_min) { k_min = k; P_min = P; }
+        }
+        if (k_first < 0 || k_min <= k_first + 10 || k_min >= N - 10) continue;  // no falling side
+        const double P_first = table.pressure(p, V_at(k_first), s);
+        const double P_top = table.pressure(p, V_at(N), s);
+        const double target = P_min + 0.3 * (std::min(P_first, P_top) - P_min);
+        // the falling root (between the first L and the minimum), by bisection
+        double a = l0 + (l1 - l0) * k_first / N, b = l0 + (l1 - l0) * k_min / N;
+        for (int it = 0; it < 200; ++it) {
+          const double m = 0.5 * (a + b);
+          (table.pressure(p, std::exp(m) * R * R * R, s) > target ? a : b) = m;
+        }
+        const double V_falling = std::exp(0.5 * (a + b)) * R * R * R;
+        const double v_plain = table.volume(p, target, s);
+        ASSERT_GT(v_plain, 0.0);
+        ASSERT_GT(v_plain, 1.5 * V_falling) << "the plain root is the falling one";
+        for (bool estimate : {false, true}) {
+          LaplaceTable::VolumeScan scan;
+          scan.hint_volume = V_falling;
+          scan.estimate = estimate;
+          double d = 0.0, d_plain = 0.0;
+          const double v = table.volume(p, target, s, &d, &scan);
+          table.volume(p, target, s, &d_plain);
+          if (!estimate) {
+            EXPECT_LT(root_difference(v, v_plain, d_plain, target), 1.0)
+                << deg << " deg ratio " << ratio << " frac " << frac;
+          } else {  // (an estimate: at least not the falling root)
+            EXPECT_GT(v, 1.5 * V_falling) << deg << " deg ratio " << ratio << " frac " << frac;
+          }
+        }
+        ++cases;
+      }
+    }
+  }
+  EXPECT_GT(cases, 4) << "too few gaps with a falling side";
+}
+
+// M1's estimated passes (VolumeScan::estimate): one evaluation and its
+// Newton step, so within about the step's square of the root in ln V (times
+// P''/P', up to ~10 near rupture), second order with a kept point; steps
+// over kEstimateStep (0.05) go to the exact call. The exact call after it,
+// with the scan it left, gives the plain call's root to round-off.
+TEST(LaplaceTableTest, AnEstimateIsWithinItsStepSquaredAndLeavesAPointForTheExactCall) {
+  std::mt19937 rng(45u);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double l0 = std::log(LaplaceTable::kMinVolume), l1 = std::log(LaplaceTable::kMaxVolume);
+  int estimates = 0, calls = 0, second = 0;
+  std::vector<double> second_errors;  // the second estimates' errors over their step squared
+  for (double deg : {0.0, 30.0}) {
+    const double theta = deg * kDeg;
+    const LaplaceTable& table = LaplaceTable::for_contact_angle(theta);
+    for (int n = 0; n < 300; ++n) {
+      const BridgeParams p{0.9e-3, 0.9e-3 * (1.0 + 0.3 * uniform(rng)), theta, 0.05};
+      const double R = effective_radius(p.R1, p.R2);
+      const double V0 = std::exp(l0 + (l1 - l0) * (0.05 + 0.9 * uniform(rng))) * R * R * R;
+      const double s = 0.9 * uniform(rng) * table.max_separation(p, V0);
+      const double P = table.pressure(p, V0, s) * (1.0 + 0.02 * (uniform(rng) - 0.5));
+      const double v_plain = table.volume(p, P, s);
+      if (v_plain == 0.0) continue;
+      ++calls;
+      LaplaceTable::VolumeScan scan;
+      scan.hint_volume = V0;
+      scan.estimate = true;
+      double d_est = 0.0;
+      const double v_est = table.volume(p, P, s, &d_est, &scan);
+      if (v_est > 0.0 && !scan.valid) {  // (an estimate, not the scan's exact root)
+        ++estimates;
+        const double h = std::log(v_plain / V0);
+        EXPECT_LE(std::fabs(std::log(v_est / v_plain)), 20.0 * h * h + 1e-13)
+            << deg << " deg n " << n << " step " << h;
+        EXPECT_GT(d_est, 0.0);
+        // the next estimate starts at the kept point: second order
+        const double P2 = P * (1.0 + 1e-3);
+        const double v2 = table.volume(p, P2, s);
+        const double v_est2 = table.volume(p, P2, s, nullptr, &scan);
+        if (v2 > 0.0 && v_est2 > 0.0) {
+          ++second;
+          const double h2 = std::log(v2 / V0);  // (from the kept point)
+          EXPECT_LE(std::fabs(std::log(v_est2 / v2)), 20.0 * h2 * h2 + 1e-13) << deg << " deg n " << n;
+          second_errors.push_back(std::fabs(std::log(v_est2 / v2)) / (h2 * h2 + 1e-30));
+        }
+      }
+      scan.estimate = false;  // the exact call at the same target
+      double d_exact = 0.0, d_plain = 0.0;
+      const double v_exact = table.volume(p, P, s, &d_exact, &scan);
+      table.volume(p, P, s, &d_plain);
+      EXPECT_LT(root_difference(v_exact, v_plain, d_plain, P), 1.0) << deg << " deg n " << n;
+    }
+  }
+  EXPECT_GT(estimates, calls / 3) << estimates << " estimates of " << calls;
+  EXPECT_GT(second, estimates / 2);
+  // Second order: 90 % of them within 2e-5 of the step squared (measured
+  // 8e-7; the curvature's sign turned, 2.5e-4).
+  std::sort(second_errors.begin(), second_errors.end());
+  ASSERT_FALSE(second_errors.empty());
+  EXPECT_LT(second_errors[second_errors.size() * 9 / 10], 2e-5);
 }
 
 TEST(LaplaceTableTest, VolumeDerivativeAtTheEnds) {

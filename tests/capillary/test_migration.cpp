@@ -159,6 +159,49 @@ TEST(SuctionRoot, NewtonWithAWrongSlopeStillConverges) {
   EXPECT_NEAR(x, 0.7, 1e-10);
 }
 
+// The search ends at a point holding at most the total within the
+// tolerance of the root by its slope (f convex, falling, jumping only
+// down: the root lies in (x - tolerance, x]); a last Newton step below
+// 1e-8 goes half a tolerance beyond it, so that a close start (M1's
+// estimated one) needs two passes, and a start that is already such a point
+// one.
+TEST(SuctionRoot, TheSearchEndsWithinTheToleranceOnTheSideHoldingLess) {
+  const double root = 2.345, tol = 1e-13;
+  const Smooth f{root, 3.0};
+  auto fs = [&](double x) { return f.with_slope(x); };
+  for (double offset : {-3e-9, -2e-11, 4e-14}) {  // (Newton steps below 1e-8; the last: done)
+    double x = 0.0;
+    int calls = 0;
+    ASSERT_EQ(solve_suction_root(fs, root + offset, -7.0, 14.0, 3.0, tol, x, &calls),
+              BracketResult::Found) << offset;
+    EXPECT_LE(f(x), 0.0) << offset;
+    EXPECT_GE(x, root - 1e-15) << offset;  // (the root itself to round-off)
+    EXPECT_LE(x - root, tol) << offset;
+    EXPECT_EQ(calls, offset > 0.0 ? 1 : 2) << offset;
+  }
+  // From further away the bracketed Newton ends the same way.
+  double x = 0.0;
+  int calls = 0;
+  ASSERT_EQ(solve_suction_root(fs, root - 0.03, -7.0, 14.0, 3.0, tol, x, &calls),
+            BracketResult::Found);
+  EXPECT_LE(f(x), 0.0);
+  EXPECT_LE(x - root, tol);
+  EXPECT_LE(calls, 6);
+  // A jump across the total just above the root's Newton estimate: the
+  // point below the jump does not end the search (f there is not within the
+  // tolerance by its slope), the bracket finds the jump.
+  auto jump = [&](double y) {
+    ValueAndSlope v = f.with_slope(y);
+    if (y >= root - 1e-10) v.f -= 1.0;  // (bridges ceasing to exist)
+    return v;
+  };
+  ASSERT_EQ(solve_suction_root(jump, root - 0.03, -7.0, 14.0, 3.0, tol, x, &calls),
+            BracketResult::Found);
+  EXPECT_NEAR(x, root - 1e-10, tol);
+  EXPECT_GE(x, root - 1e-10);
+  EXPECT_LE(jump(x).f, 0.0);
+}
+
 TEST(SuctionRoot, WholeSolveFromEitherSideAndItsOutcomes) {
   const Smooth f{2.345, 3.0};
   auto fs = [&](double x) { return f.with_slope(x); };

@@ -1,14 +1,18 @@
 // Model M1's solve over hand-built networks (capillary/suction_stage.h): with
 // V(P) = -a / P at every candidate contact the common pressure is known in
 // closed form, P = -n a / total; ruptures between solves; the P = 0 path
-// where no bridge can hold liquid; a bridge held in two copies.
+// where no bridge can hold liquid; a bridge held in two copies; with the
+// Young-Laplace table, the solve's estimated start against a plain root find.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
+#include "capillary/bridge.h"
 #include "capillary/suction_stage.h"
 #include "network.h"
+#include "suction_oracle.h"
 
 namespace {
 
@@ -149,6 +153,119 @@ TEST(SuctionStage, ABridgeSetBeyondTheReachStopsOrIsReportedWithinTheLimit) {
   reach.factor = 0.2;  // in the working reach
   stage.rupture_step(sq.net.contacts, sq.net.grains(), reach);
   EXPECT_EQ(stage.outgrown_volume(), 0.0);
+}
+
+// The Young-Laplace table as the law (M1 with its scans, as the fix has it).
+class TableLaw : public capillary::BridgeLaw {
+ public:
+  TableLaw(double gamma, double theta, const std::vector<double>& radius)
+      : gamma_(gamma), theta_(theta), radius_(radius),
+        table_(capillary::LaplaceTable::for_contact_angle(theta)) {}
+  capillary::BridgeParams params(const capillary::Contact& c) const {
+    return {radius_[c.i], radius_[c.j], theta_, gamma_};
+  }
+  double surface_tension() const override { return gamma_; }
+  double rupture_distance(const capillary::Contact& c, double volume) const override {
+    return table_.max_separation(params(c), volume);
+  }
+  double laplace_pressure(const capillary::Contact& c, double volume) const override {
+    return table_.pressure(params(c), volume, c.gap < 0.0 ? 0.0 : c.gap);
+  }
+  double volume_at_pressure(const capillary::Contact& c, double pressure, double* dvdp,
+                            capillary::LaplaceTable::VolumeScan* scan) const override {
+    return table_.volume(params(c), pressure, c.gap < 0.0 ? 0.0 : c.gap, dvdp, scan);
+  }
+  // The same without a scan: the plain root of each bridge.
+  double plain_volume(const capillary::Contact& c, double pressure) const {
+    return table_.volume(params(c), pressure, c.gap < 0.0 ? 0.0 : c.gap);
+  }
+
+ private:
+  double gamma_, theta_;
+  const std::vector<double>& radius_;
+  const capillary::LaplaceTable& table_;
+};
+
+// Pairs of grains (radii 0.9-1.1 mm) with bridges of assorted volumes at
+// assorted gaps (touching to 40 % of the rupture distance), as M1 meets them.
+struct Pairs {
+  Network net;
+  Pairs(int n, unsigned seed) : net(R, positions(n, seed)) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int k = 0; k < 2 * n; ++k) net.radius[k] = R * (0.9 + 0.2 * u(rng));
+    net.volumes.reserve(n);
+    for (int k = 0; k < n; ++k) net.add(2 * k, 2 * k + 1, 1e-12 * (0.3 + 3.0 * u(rng)));
+  }
+  // Pair k on its own line, 4 R apart; its gap set later (set_gaps).
+  static std::vector<std::array<double, 3>> positions(int n, unsigned) {
+    std::vector<std::array<double, 3>> x;
+    for (int k = 0; k < n; ++k) {
+      x.push_back({0.0, 4.0 * R * k, 0.0});
+      x.push_back({2.0 * R, 4.0 * R * k, 0.0});
+    }
+    return x;
+  }
+  void set_gaps(const TableLaw& law, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (auto& c : net.contacts)
+      c.gap = -1e-7 + 0.4 * u(rng) * law.rupture_distance(c, *c.volume);
+  }
+};
+
+// The plain root of sum_i V_i(P) = total (no scans, Illinois; the oracle).
+double plain_pressure(const Pairs& pairs, const TableLaw& law, double total) {
+  double rsum = 0.0;
+  for (double r : pairs.net.radius) rsum += r;
+  const double scale = kGamma / (rsum / pairs.net.radius.size());
+  auto f = [&](double x) {
+    double held = 0.0;
+    for (const auto& c : pairs.net.contacts)  // (the candidates: bridged or touching)
+      if (*c.volume > 0.0 || c.gap < 0.0) held += law.plain_volume(c, -scale * std::exp(x));
+    return held - total;
+  };
+  capillary::SuctionBracket b;
+  EXPECT_EQ(capillary::bracket_suction(f, std::log(10.0), std::log(1e-3), std::log(1e6), total, b),
+            capillary::BracketResult::Found);
+  return -scale * std::exp(capillary::illinois_root(f, b, 1e-15));
+}
+
+// M1's estimated start (two passes of one evaluation per bridge, then the
+// exact root find from their Newton step) gives the plain root find's
+// pressure to its tolerance, over a few solves with the gaps moving in
+// between; the bridges hold at most the total, the films the rest; and the
+// estimates pay off: few passes per solve.
+TEST(SuctionStage, TheEstimatedStartGivesThePlainRootOverSolves) {
+  Pairs pairs(60, 7u);
+  TableLaw law(kGamma, 0.0, pairs.net.radius);
+  pairs.set_gaps(law, 11u);
+  const double total = pairs.net.total();
+  capillary::SerialExchange exchange;
+  SuctionStage stage(law, exchange);
+  double last = 0.0;  // (the first solve: no estimates)
+  long passes_before = 0;
+  for (int solve = 0; solve < 5; ++solve) {
+    const double P_plain = plain_pressure(pairs, law, total);
+    const auto r = stage.solve_step(pairs.net.contacts, pairs.net.grains(), capillary::Reach{},
+                                    total, last);
+    ASSERT_LT(r.pressure, 0.0) << solve;
+    EXPECT_LT(std::fabs(std::log(r.pressure / P_plain)), 2e-13) << solve;
+    double held = 0.0, films = 0.0;
+    for (const auto& c : pairs.net.contacts) held += *c.volume;
+    for (double f : pairs.net.film) films += f;
+    EXPECT_LE(held, total * (1.0 + 1e-15)) << solve;
+    EXPECT_NEAR(held + films, total, 1e-14 * total) << solve;
+    const long passes = stage.evaluations() - passes_before;
+    passes_before = stage.evaluations();
+    if (solve > 0) {
+      EXPECT_LE(passes, 6) << solve;  // (2 estimated, 2-4 exact)
+    }
+    last = r.pressure;
+    // the grains move: every gap a little, one bridge stretched a lot
+    for (auto& c : pairs.net.contacts) c.gap += 2e-8 * std::sin(3.0 * solve + c.i);
+    pairs.net.contacts[solve].gap += 0.2 * law.rupture_distance(pairs.net.contacts[solve], *pairs.net.contacts[solve].volume);
+  }
 }
 
 }  // namespace
