@@ -1040,6 +1040,14 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
       if (V > 0.0) return V;
     }
   }
+  return scanned_volume(g, pressure, dvolume_dpressure, scan);
+}
+
+// volume() by the scan of the grid rows from the top down (see there): above
+// kSingleTurnAngle, and wherever the rising branch hands over.
+double LaplaceTable::scanned_volume(const GapSlice& g, double pressure, double* dvolume_dpressure,
+                                    VolumeScan* scan) const {
+  const double L_bottom = std::log(kMinVolume), L_top = std::log(kMaxVolume);
   constexpr int kBottomRow = kVolumeMargin, kTopRow = kVolumeMargin + kVolumeNodes - 1;
   // f and dP/dL at L, or at grid row `row` (>= 0) whose L it is; P itself
   // in *P_at if given.
@@ -1235,6 +1243,26 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
     scan->L_upper = g.row_L(bracket_row + 1);
     scan->R = g.R();
   }
+  return cell_root(g, pressure, lo, f_lo, hi, f_hi, hint_L, scan, dvolume_dpressure);
+}
+
+// scanned_volume()'s last step: the root in [lo, hi] (f(lo), f(hi) of
+// opposite signs), hint_L the hint's L if it was tried (else HUGE_VAL).
+double LaplaceTable::cell_root(const GapSlice& g, double pressure, double lo, double f_lo,
+                               double hi, double f_hi, double hint_L, VolumeScan* scan,
+                               double* dvolume_dpressure) const {
+  auto excess = [&](double L, double* f, double* slope, double* P_at) {
+    double P = 0.0;
+    if (!g.pressure(L, &P, slope)) return false;
+    *f = P - pressure;
+    *P_at = P;
+    return true;
+  };
+  auto result = [&](double L, double dPdL) {
+    const double R = g.R(), V = std::exp(L) * R * R * R;
+    if (dvolume_dpressure) *dvolume_dpressure = dPdL != 0.0 ? V / dPdL : 0.0;
+    return V;
+  };
   // Root in [lo, hi] (f(lo), f(hi) of opposite signs): Newton from the
   // secant point, safeguarded by bisection; once a step is below 1e-8 in
   // ln V it is the last (quadratic convergence: the error after it is ~1e-16).
@@ -1256,7 +1284,7 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
   }
   for (int it = 0; it < 100; ++it) {
     double P_at = 0.0;
-    if (!excess(L, -1, &f, &d, &P_at)) return 0.0;  // (cannot happen above L_min)
+    if (!excess(L, &f, &d, &P_at)) return 0.0;  // (cannot happen above L_min)
     if (scan && d != 0.0) {
       scan->has_point = true;
       scan->point_L = L;

@@ -158,6 +158,10 @@ class LaplaceTable {
   int locate_ratio(const BridgeParams& p, Lookup* out) const;
   bool locate(const BridgeParams& p, double volume, Lookup* out) const;
   GapSlice slice(const BridgeParams& p, double separation) const;
+  double scanned_volume(const GapSlice& g, double pressure, double* dvolume_dpressure,
+                        VolumeScan* scan) const;
+  double cell_root(const GapSlice& g, double pressure, double lo, double f_lo, double hi,
+                   double f_hi, double hint_L, VolumeScan* scan, double* dvolume_dpressure) const;
   double rising_root(const GapSlice& g, double pressure, double L, double L_ref, double V_ref,
                      VolumeScan* scan, double* dvolume_dpressure) const;
   double rising_estimate(const GapSlice& g, double pressure, double L, double L_ref, double V_ref,
