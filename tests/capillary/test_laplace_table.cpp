@@ -394,23 +394,36 @@ TEST(LaplaceTableTest, PressureAtAFixedGapTurnsAtMostOnceAtAMinimum) {
   EXPECT_GT(maxima_above, 0) << "the angle above kSingleTurnAngle showed no maximum";
 }
 
+// A bridge as M1 meets them: R2/R1 from 1 to 1 + spread, V/R^3 over the
+// inner 90 % of the table's range (in ln), the gap up to gap_fraction of its
+// rupture distance, and a target pressure within 1 % of its own there.
+struct DrawnBridge {
+  BridgeParams p;
+  double V0, s, P;
+};
+DrawnBridge draw_bridge(std::mt19937& rng, const LaplaceTable& table, double theta, double spread,
+                        double gap_fraction) {
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double l0 = std::log(LaplaceTable::kMinVolume), l1 = std::log(LaplaceTable::kMaxVolume);
+  const BridgeParams p{0.9e-3, 0.9e-3 * (1.0 + spread * uniform(rng)), theta, 0.05};
+  const double R = effective_radius(p.R1, p.R2);
+  const double V0 = std::exp(l0 + (l1 - l0) * (0.05 + 0.9 * uniform(rng))) * R * R * R;
+  const double s = gap_fraction * uniform(rng) * table.max_separation(p, V0);
+  const double P = table.pressure(p, V0, s) * (1.0 + 0.02 * (uniform(rng) - 0.5));
+  return {p, V0, s, P};
+}
+
 // M1's first pass: a fresh VolumeScan with a hint (a volume near the root,
 // at the root's cell or next to it, or far from it, or none) gives the
 // plain call's root to round-off, at angles with and without the hint.
 TEST(LaplaceTableTest, AHintedScanGivesThePlainRoot) {
   std::mt19937 rng(33u);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  const double l0 = std::log(LaplaceTable::kMinVolume), l1 = std::log(LaplaceTable::kMaxVolume);
   int calls = 0, kept = 0, rising = 0, hinted = 0;
   for (double deg : {0.0, 10.0, 30.0, 70.0}) {
     const double theta = deg * kDeg;
     const LaplaceTable& table = LaplaceTable::for_contact_angle(theta);
     for (int n = 0; n < 300; ++n) {
-      const BridgeParams p{0.9e-3, 0.9e-3 * (1.0 + 0.5 * uniform(rng)), theta, 0.05};
-      const double R = effective_radius(p.R1, p.R2);
-      const double V0 = std::exp(l0 + (l1 - l0) * (0.05 + 0.9 * uniform(rng))) * R * R * R;
-      const double s = 0.95 * uniform(rng) * table.max_separation(p, V0);
-      const double P = table.pressure(p, V0, s) * (1.0 + 0.02 * (uniform(rng) - 0.5));
+      const auto [p, V0, s, P] = draw_bridge(rng, table, theta, 0.5, 0.95);
       for (double hint : {V0, V0 * 1.001, V0 * 0.7, V0 * 1.4, V0 * 50.0, V0 * 0.01, 0.0}) {
         double d_plain = -1.0, d_hint = -2.0;
         const double v_plain = table.volume(p, P, s, &d_plain);
@@ -518,19 +531,13 @@ TEST(LaplaceTableTest, AHintOnTheFallingSideStillGivesTheLargestRoot) {
 // with the scan it left, gives the plain call's root to round-off.
 TEST(LaplaceTableTest, AnEstimateIsWithinItsStepSquaredAndLeavesAPointForTheExactCall) {
   std::mt19937 rng(45u);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  const double l0 = std::log(LaplaceTable::kMinVolume), l1 = std::log(LaplaceTable::kMaxVolume);
   int estimates = 0, calls = 0, second = 0;
   std::vector<double> second_errors;  // the second estimates' errors over their step squared
   for (double deg : {0.0, 30.0}) {
     const double theta = deg * kDeg;
     const LaplaceTable& table = LaplaceTable::for_contact_angle(theta);
     for (int n = 0; n < 300; ++n) {
-      const BridgeParams p{0.9e-3, 0.9e-3 * (1.0 + 0.3 * uniform(rng)), theta, 0.05};
-      const double R = effective_radius(p.R1, p.R2);
-      const double V0 = std::exp(l0 + (l1 - l0) * (0.05 + 0.9 * uniform(rng))) * R * R * R;
-      const double s = 0.9 * uniform(rng) * table.max_separation(p, V0);
-      const double P = table.pressure(p, V0, s) * (1.0 + 0.02 * (uniform(rng) - 0.5));
+      const auto [p, V0, s, P] = draw_bridge(rng, table, theta, 0.3, 0.9);
       const double v_plain = table.volume(p, P, s);
       if (v_plain == 0.0) continue;
       ++calls;
