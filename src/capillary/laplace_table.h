@@ -42,27 +42,6 @@ class LaplaceTable {
   double force(const BridgeParams& p, double volume, double separation) const;
   /// Rupture distance [m]: the largest gap at which the bridge exists.
   double max_separation(const BridgeParams& p, double volume) const;
-  /// Volume [m^3] of the bridge with Laplace pressure P at gap s (M1 model):
-  /// the largest such volume on the stable branch, i.e. the one that is also
-  /// stable under pressure control; 0 if no bridge with that pressure exists
-  /// at that gap within the table's volume range. If dvolume_dpressure is
-  /// given, it receives dV/dP [m^3/Pa] at fixed gap of the returned branch
-  /// (the analytic derivative of the interpolant), 0 where V = 0.
-  /// What a call of volume() learnt about one bridge's gap slice that does
-  /// not depend on the target pressure: the cell of its root and the range
-  /// of P over the grid rows above it. A later call for the same bridge at
-  /// the same gap (M1's root-find passes) with a target outside that range
-  /// starts its scan at that cell: the same result, bit for bit, without
-  /// the rows above. `valid` false: scan from the top (and fill it).
-  /// It also keeps the pressure and its L-slope at the root cell's two rows
-  /// (they depend on the gap only), so such a call evaluates the interpolant
-  /// only inside the cell.
-  /// It also keeps the last point the cell Newton evaluated (L, P, dP/dL):
-  /// a later call whose bracket holds the Newton step from it starts there,
-  /// and takes that step without an evaluation when it is below the Newton's
-  /// last-step size, as the Newton itself would (the same root of the same
-  /// interpolant, to round-off: doc/capillary_young_laplace.md, "M1's
-  /// passes").
   struct Node;
   /// One bridge's gap slice as volume() resolves it from the radii and the
   /// gap (the radius-ratio nodes and their weight, the radius, the scaled
@@ -73,6 +52,24 @@ class LaplaceTable {
     double t = 0.0, R = 0.0, s_R = 0.0, scale = 0.0;
     int nv = 0;
   };
+  /// What calls of volume() for one bridge at one gap (M1's root-find passes)
+  /// keep for the next (doc/capillary_young_laplace.md, "M1's passes"):
+  /// - the last point evaluated (L, P, dP/dL; on the rising branch also its
+  ///   volume and how far down the bridge surely exists): a call whose
+  ///   Newton step from it is below the Newton's last-step size returns it
+  ///   without an evaluation, as the Newton itself would; else the Newton
+  ///   starts there;
+  /// - up to kSingleTurnAngle that Newton runs on the rising branch (where
+  ///   dP/dL > 0 a root is the largest one) without grid rows;
+  /// - where the scan of the grid rows decides (above kSingleTurnAngle, or
+  ///   where the rising branch hands over): the cell of its root and the
+  ///   range of P over the rows above it, so that a target outside that
+  ///   range starts at that cell (`valid`), with the P and L-slopes of the
+  ///   cell's two rows;
+  /// - the slice.
+  /// The roots are the plain call's to round-off. The caller resets
+  /// `valid`, `has_point` and `slice` for a new gap (a new solve) and may
+  /// set a hint and ask for an estimate.
   struct VolumeScan {
     bool valid = false;
     int row = 0;                 // the root cell's upper row
@@ -86,8 +83,9 @@ class LaplaceTable {
     double L_lower = 0.0, L_upper = 0.0, R = 0.0;  // the root cell's rows' L; the radius
     /// Set by the caller before a fresh scan: a volume [m^3] near the root
     /// (M1: the bridge's volume from the last solve; 0: none). Up to
-    /// kSingleTurnAngle its cell is tried first (two grid rows instead of
-    /// the rows from the top down), and the Newton starts there.
+    /// kSingleTurnAngle the rising branch's Newton starts there; where the
+    /// scan decides, the hint's cell is tried first (two grid rows instead
+    /// of the rows from the top down).
     double hint_volume = 0.0;
     /// Set by the caller for an estimate (M1's first two passes, whose
     /// sums only steer the root find): up to kSingleTurnAngle, on the rising
@@ -99,10 +97,18 @@ class LaplaceTable {
     Slice slice;
   };
   /// Contact angles up to which P(L) at a fixed gap turns at most once over
-  /// the table's volume range (tested on a fine grid: PressureAtAFixedGap-
-  /// TurnsAtMostOnce; above about 60 deg it can turn twice).
+  /// the table's volume range, and only at a minimum (tested on a fine grid:
+  /// PressureAtAFixedGapTurnsAtMostOnceAtAMinimum; above about 60 deg it can
+  /// turn twice, with maxima).
   static constexpr double kSingleTurnAngle = 50.0 * 3.14159265358979323846 / 180.0;
 
+  /// Volume [m^3] of the bridge with Laplace pressure P at gap s (M1 model):
+  /// the largest such volume on the stable branch, i.e. the one that is also
+  /// stable under pressure control; 0 if no bridge with that pressure exists
+  /// at that gap within the table's volume range. If dvolume_dpressure is
+  /// given, it receives dV/dP [m^3/Pa] at fixed gap of the returned branch
+  /// (the analytic derivative of the interpolant), 0 where V = 0. `scan`
+  /// (optional): what the calls for this bridge at this gap keep.
   double volume(const BridgeParams& p, double pressure, double separation,
                 double* dvolume_dpressure, VolumeScan* scan) const;
   double volume(const BridgeParams& p, double pressure, double separation,
