@@ -907,14 +907,15 @@ inline double estimated_volume_from(double L_ref, double V_ref, double L, double
 }
 
 // kept_root() on the rising branch: the Newton step from the kept point is
-// the last one and lands where that point's root is the largest.
+// the last one and lands where that point's root is the largest. R: the
+// bridge's radius (the scan's, or the slice's once resolved).
 double rising_kept_root(const LaplaceTable::VolumeScan& scan, double pressure, double L_bottom,
-                        double L_top, double* dvolume_dpressure) {
+                        double L_top, double R, double* dvolume_dpressure) {
   if (!scan.has_point || !(scan.point_slope > 0.0)) return 0.0;
   const double next = scan.point_L + (pressure - scan.point_P) / scan.point_slope;
   if (!on_rising_branch(scan.point_L, scan.point_slope, scan.point_floor, L_bottom, L_top, next))
     return 0.0;  // (and NaN)
-  const double V = volume_from(scan.point_L, scan.point_V, next, scan.R);
+  const double V = volume_from(scan.point_L, scan.point_V, next, R);
   if (dvolume_dpressure) *dvolume_dpressure = V / scan.point_slope;
   return V;
 }
@@ -1006,8 +1007,9 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
   // interpolant with its analytic derivative, kept inside the bracket.
   const double L_bottom = std::log(kMinVolume), L_top = std::log(kMaxVolume);
   if (scan && scan->has_point) {
-    const double V = single_turn_ ? rising_kept_root(*scan, pressure, L_bottom, L_top, dvolume_dpressure)
-                                  : kept_root(*scan, pressure, dvolume_dpressure);
+    const double V = single_turn_
+                         ? rising_kept_root(*scan, pressure, L_bottom, L_top, scan->R, dvolume_dpressure)
+                         : kept_root(*scan, pressure, dvolume_dpressure);
     if (V > 0.0) return V;
   }
   if (dvolume_dpressure) *dvolume_dpressure = 0.0;
@@ -1019,15 +1021,12 @@ double LaplaceTable::volume(const BridgeParams& p, double pressure, double separ
   if (single_turn_ && scan) {  // the rising branch from the kept point or the hint
     double start = HUGE_VAL, L_ref = 0.0, V_ref = 0.0;  // (the start's reference volume)
     if (scan->has_point && scan->point_slope > 0.0) {
+      // (the shortcut above, with the slice's radius: a scan without its own)
+      const double V = rising_kept_root(*scan, pressure, L_bottom, L_top, g.R(), dvolume_dpressure);
+      if (V > 0.0) return V;
       start = scan->point_L + (pressure - scan->point_P) / scan->point_slope;
       L_ref = scan->point_L;
       V_ref = scan->point_V;
-      if (on_rising_branch(scan->point_L, scan->point_slope, scan->point_floor, L_bottom, L_top,
-                           start)) {  // (what rising_kept_root takes, with its radius)
-        const double V = volume_from(L_ref, V_ref, start, g.R());
-        if (dvolume_dpressure) *dvolume_dpressure = V / scan->point_slope;
-        return V;
-      }
     } else if (!scan->has_point && scan->hint_volume > 0.0) {
       const double R = g.R();
       start = L_ref = std::log(scan->hint_volume / (R * R * R));
