@@ -65,10 +65,8 @@ MigrationCounts MigrationStages::step(std::vector<Contact>& contacts, const Grai
   done.outgrown_volume = sum_with_outgrowth(exchange_, counts, 3, 2, outgrowth_);
   done.ruptures = counts[0];
   // Where no processor has an event, the (rarer) exchange stages are skipped.
-  if (counts[0] > 0.0) {
-    redistribute_ruptured_liquid(contacts, grains);
-    if (counts[1] > 0.0) sum_bridges_per_grain(contacts, grains);  // volumes changed
-  }
+  if (counts[0] > 0.0) redistribute_ruptured_liquid(contacts, grains);
+  if (counts[1] > 0.0) sum_bridges_per_grain(contacts, grains);
   if (counts[1] > 0.0) done.formations = formation_stage(contacts, grains, params.formation_volume);
   if (params.film_flow_rate > 0.0) film_flow_stage(contacts, grains, params.film_flow_rate);
   return done;
@@ -82,7 +80,15 @@ void MigrationStages::begin(const Grains& grains) {
     formation_.resize(n * 2);
     pressure_sums_.resize(n * 2);
   }
-  for (size_t g = 0; g < n; ++g) events(static_cast<int>(g)).clear();  // no event yet
+  // No event yet. Only the rows the last step wrote can hold one: the owned
+  // grains it recorded, and the ghost rows its forward set (indices, not
+  // grains: a rebuild may have given them to other grains since). The
+  // others are zero from their allocation on.
+  for (int g : recorded_) events(g).clear();
+  recorded_.clear();
+  for (int g = forwarded_from_; g < forwarded_to_; ++g) events(g).clear();
+  forwarded_from_ = forwarded_to_ = 0;
+  grain_flags_.assign(n, 0);
   new_count_.assign(grains.n_owned, 0.0);
   bridge_sum_.assign(grains.n_owned, 0.0);
 }
@@ -97,6 +103,22 @@ double MigrationStages::bridge_pressure(Contact& c) const {
 
 /* ------------------------- rupture --------------------------------------- */
 
+void MigrationStages::record_event(int g, const double direction[3], double half_volume) {
+  if (!flagged(g, kEvents)) {
+    grain_flags_[static_cast<size_t>(g)] |= kEvents;
+    recorded_.push_back(g);
+  }
+  events(g).record(direction, half_volume);
+}
+
+// The ghosts' rows after the events' forward: which of them hold events.
+void MigrationStages::mark_forwarded_events(const Grains& grains) {
+  forwarded_from_ = grains.n_owned;
+  forwarded_to_ = grains.n_all;
+  for (int g = grains.n_owned; g < grains.n_all; ++g)
+    if (events(g).any()) grain_flags_[static_cast<size_t>(g)] |= kEvents;
+}
+
 // doc/physics.md section 3, M2 rupture: a bridge with s >= s_c gives V/2 to
 // each grain end, recorded as an event with the direction of its rupture point.
 void MigrationStages::find_ruptures_and_contacts(std::vector<Contact>& contacts,
@@ -109,7 +131,11 @@ void MigrationStages::find_ruptures_and_contacts(std::vector<Contact>& contacts,
     if (V <= 0.0) {
       if (c.gap < 0.0) {  // touching without a bridge: a new contact
         new_count_[c.i] += 1.0;
-        if (c.j_owned) new_count_[c.j] += 1.0;
+        grain_flags_[static_cast<size_t>(c.i)] |= kNewContacts;
+        if (c.j_owned) {
+          new_count_[c.j] += 1.0;
+          grain_flags_[static_cast<size_t>(c.j)] |= kNewContacts;
+        }
         counts[1] += c.ends();
       }
       continue;
@@ -118,15 +144,13 @@ void MigrationStages::find_ruptures_and_contacts(std::vector<Contact>& contacts,
       if (!check_in_reach(reach, law_, c, V, radius)) outgrowth_.add(V);
       if (law_.ruptured(c, V)) {
         const double toward_j[3] = {-c.n[0], -c.n[1], -c.n[2]};
-        events(c.i).record(toward_j, 0.5 * V);
-        if (c.j_owned) events(c.j).record(c.n, 0.5 * V);
+        record_event(c.i, toward_j, 0.5 * V);
+        if (c.j_owned) record_event(c.j, c.n, 0.5 * V);
         counts[0] += c.ends();
         *c.volume = 0.0;
         continue;
       }
     }
-    bridge_sum_[c.i] += V;
-    if (c.j_owned) bridge_sum_[c.j] += V;
   }
 }
 
@@ -140,6 +164,7 @@ void MigrationStages::redistribute_ruptured_liquid(std::vector<Contact>& contact
   std::fill(weight_sums_.begin(), weight_sums_.begin() + n * kMaxEvents, 0.0);
   exchange_.forward_rows(events_.data(), kEventStride, &GrainEvents::used_length,
                          event_vector_offsets());
+  mark_forwarded_events(grains);
 
   // Weight of a surviving bridge at grain end g for event k.
   auto weight = [&](int g, const double dir[3], double pressure, int k) {
@@ -148,8 +173,8 @@ void MigrationStages::redistribute_ruptured_liquid(std::vector<Contact>& contact
 
   // Normalisation A per grain and event, summed at owned ends.
   for (Contact& c : contacts) {
+    if (!(has_events(c.i) || (c.j_owned && has_events(c.j))) || *c.volume <= 0.0) continue;
     const GrainEvents ev_i = events(c.i), ev_j = events(c.j);
-    if (*c.volume <= 0.0 || !(ev_i.any() || (c.j_owned && ev_j.any()))) continue;
     const double P = bridge_pressure(c);
     const double toward_j[3] = {-c.n[0], -c.n[1], -c.n[2]};
     for (int k = 0; k < ev_i.count(); ++k)
@@ -159,7 +184,7 @@ void MigrationStages::redistribute_ruptured_liquid(std::vector<Contact>& contact
         weight_sums_[c.j * kMaxEvents + k] += weight(c.j, c.n, P, k);
   }
   // A grain with no other bridge keeps the liquid as film.
-  for (int g = 0; g < grains.n_owned; ++g) {
+  for (int g : recorded_) {
     const GrainEvents ev = events(g);
     for (int k = 0; k < ev.count(); ++k)
       if (weight_sums_[g * kMaxEvents + k] <= 0.0) grains.film[g] += ev.half_volume(k);
@@ -169,7 +194,7 @@ void MigrationStages::redistribute_ruptured_liquid(std::vector<Contact>& contact
 
   // Every copy of every surviving bridge takes its share from both ends.
   for (Contact& c : contacts) {
-    if (*c.volume <= 0.0 || !(events(c.i).any() || events(c.j).any())) continue;
+    if (!(has_events(c.i) || has_events(c.j)) || *c.volume <= 0.0) continue;
     const double P = bridge_pressure(c);
     const double toward_j[3] = {-c.n[0], -c.n[1], -c.n[2]};
     double received = 0.0;
@@ -190,6 +215,7 @@ void MigrationStages::sum_bridges_per_grain(const std::vector<Contact>& contacts
                                             const Grains&) {
   std::fill(bridge_sum_.begin(), bridge_sum_.end(), 0.0);
   for (const Contact& c : contacts) {
+    if (!(flagged(c.i, kNewContacts) || (c.j_owned && flagged(c.j, kNewContacts)))) continue;
     if (*c.volume <= 0.0) continue;
     bridge_sum_[c.i] += *c.volume;
     if (c.j_owned) bridge_sum_[c.j] += *c.volume;
@@ -215,15 +241,23 @@ double MigrationStages::formation_stage(std::vector<Contact>& contacts, const Gr
   }
 
   exchange_.forward_rows(formation_.data(), 2, &length_through_last_value, kNoVectors);
+  for (int g = 0; g < grains.n_all; ++g)  // the grains (owned or ghosts) that supply or draw
+    if (formation_[2 * g] != 0.0 || formation_[2 * g + 1] != 0.0)
+      grain_flags_[static_cast<size_t>(g)] |= kFormation;
 
   double formed = 0.0;
   for (Contact& c : contacts) {
+    // Neither end supplies nor draws (most pairs): the update below would
+    // leave the volume as it is (0 + 0, or V (1 - 0 - 0)), so the walk
+    // reads neither it nor the rows.
+    if (!(flagged(c.i, kFormation) || flagged(c.j, kFormation))) continue;
     const double supply_i = formation_[2 * c.i], supply_j = formation_[2 * c.j];
+    const double draw_i = formation_[2 * c.i + 1], draw_j = formation_[2 * c.j + 1];
     if (*c.volume <= 0.0 && c.gap < 0.0) {  // a new contact
       *c.volume = supply_i + supply_j;
       if (*c.volume > 0.0) formed += c.ends();
     } else if (*c.volume > 0.0) {
-      *c.volume *= 1.0 - formation_[2 * c.i + 1] - formation_[2 * c.j + 1];
+      *c.volume *= 1.0 - draw_i - draw_j;
     }
   }
   exchange_.sum(&formed, 1);

@@ -94,7 +94,8 @@ class MigrationStages {
   /// Each event's half goes to the grain's surviving bridges with weights
   /// rupture_weight(); where there is none it becomes the grain's film.
   void redistribute_ruptured_liquid(std::vector<Contact>& contacts, const Grains& grains);
-  /// The liquid in each owned end's bridges (after a redistribution).
+  /// The liquid in the bridges of each owned grain with a new contact (the
+  /// ones formation draws from), after a redistribution; 0 at the others.
   void sum_bridges_per_grain(const std::vector<Contact>& contacts, const Grains& grains);
   /// New contacts take the films of their ends, then formation_draw() from
   /// the ends' bridges. Returns the bridges formed (all processors).
@@ -107,6 +108,10 @@ class MigrationStages {
   double bridge_pressure(Contact& c) const;
   /// Owned grain g's row of events (after find_ruptures_and_contacts).
   GrainEvents events(int g) { return GrainEvents(&events_[g * GrainEvents::kStride]); }
+  /// Grain g (owned, or after the events' forward a ghost) has an event this
+  /// step: the row's count, kept per grain in a byte so that the walks over
+  /// the contacts test it without reading the rows (issue 25).
+  bool has_events(int g) const { return (grain_flags_[static_cast<size_t>(g)] & kEvents) != 0; }
   /// Explicit film flow is stable while rate (n_i + n_j) |dP/dV| < 1 for
   /// every bridge (n: bridges per grain, dP/dV by central differences):
   /// the largest such number over all processors.
@@ -121,10 +126,23 @@ class MigrationStages {
   double memory_usage() const;
 
  private:
+  // An event of owned grain g (its row, its flag, the list begin() clears).
+  void record_event(int g, const double direction[3], double half_volume);
+  void mark_forwarded_events(const Grains& grains);
+
   const BridgeLaw& law_;
   Exchange& exchange_;
   ReachOutgrowth outgrowth_;
   std::vector<double> events_;         // per grain: a GrainEvents row
+  // Per grain, what this step has at it, one bit each: the walks over the
+  // contacts test these bytes (a few tens of kB) instead of the rows.
+  enum : unsigned char { kEvents = 1, kNewContacts = 2, kFormation = 4 };
+  std::vector<unsigned char> grain_flags_;
+  bool flagged(int g, unsigned char bit) const {
+    return (grain_flags_[static_cast<size_t>(g)] & bit) != 0;
+  }
+  std::vector<int> recorded_;          // owned grains whose rows hold events
+  int forwarded_from_ = 0, forwarded_to_ = 0;  // ghost rows the last forward wrote
   std::vector<double> weight_sums_;    // per grain and event: sum of weights
   std::vector<double> formation_;      // per grain: supply per new bridge, draw fraction
   std::vector<double> pressure_sums_;  // per grain: sum of P, number of bridges

@@ -439,4 +439,44 @@ TEST(MigrationStages, ARuptureOfABridgeHeldInTwoCopiesGivesEachGrainItsHalfOnce)
   EXPECT_NEAR(net.total(), before, 1e-15 * before);
 }
 
+TEST(MigrationStages, AStepStartsWithoutTheEventsOfTheLast) {
+  // begin() clears only the rows the last step wrote (the owned grains it
+  // recorded, the ghost rows its forward set): after a rupture held in two
+  // copies, every row and flag is clear again, also where the grains shrank
+  // to the owned ones and grew back. A rupture of the next step then shares
+  // only its own events: grain 1, without one now, keeps its bridge.
+  Network net = periodic_pair(kStretched);
+  const double V = 2e-11, V2 = 1e-11, V3 = 1e-11;
+  net.x[2] = at(net.x[0], unit(0, 1, 0), 2 * R + kTouch);
+  net.add(0, 5, V);
+  net.add(1, 4, V);
+  double* b2 = net.add(0, 2, V2);
+  double* b3 = net.add(1, 3, V3);
+  MirrorExchange exchange;
+  exchange.ghost_of = {{4, 0}, {5, 1}};
+  SimpleLaw law(kGamma, kA, kSc);
+  MigrationStages stages(law, exchange);
+  stages.step(net.contacts, net.grains(), params());
+  for (int g : {0, 1, 4, 5}) ASSERT_TRUE(stages.has_events(g)) << g;  // (the step had them)
+  capillary::Grains owned_only = net.grains();
+  owned_only.n_all = owned_only.n_owned;
+  stages.begin(owned_only);
+  stages.begin(net.grains());
+  for (int g = 0; g < static_cast<int>(net.x.size()); ++g) {
+    EXPECT_EQ(stages.events(g).count(), 0) << g;
+    EXPECT_FALSE(stages.has_events(g)) << g;
+  }
+  // Next step: 0 - 2 stretched past s_c; 0's only other bridges are gone.
+  net.x[2] = at(net.x[0], unit(0, 1, 0), 2 * R + kStretched);
+  net.contacts[2] = Contact(0, 2, true, b2, std::array<double, 3>{0, -(2 * R + kStretched), 0}.data(),
+                            (2 * R + kStretched) * (2 * R + kStretched), 2 * R);
+  const double b2_before = *b2, b3_before = *b3;
+  const auto done = stages.step(net.contacts, net.grains(), params());
+  EXPECT_EQ(done.ruptures, 1.0);
+  EXPECT_EQ(*b2, 0.0);
+  EXPECT_EQ(*b3, b3_before);           // no stale event of grain 1 reached it
+  EXPECT_EQ(net.film[0] + net.film[2], b2_before);  // both halves became film
+  EXPECT_EQ(stages.events(0).count(), 1);
+}
+
 }  // namespace
