@@ -112,15 +112,15 @@ class CohesionModel<COHESION_LIQUID_BRIDGE> : public CohesionModelBase {
     // A live bridge keeps the contact (and its liquid) in the history even
     // while separated; fix liquid/bridge ruptures it past s_c.
     if (scdata.contact_flags) *scdata.contact_flags |= CONTACT_COHESION_MODEL;
-    // the step's entry has r and n, computed as below (d / r): no second sqrt
+    // the step's entry has r, computed as below: no second sqrt
     const liquid::StepContact* c = step_contacts_.record(scdata.i, scdata.j, volume_slot,
                                                          scdata.delta, scdata.rsq, scdata.radsum);
     const double r = c ? c->r : std::sqrt(scdata.rsq);
     const double F = contact_.force(scdata.itype, scdata.jtype, scdata.radi, scdata.radj,
                                     volume, r - scdata.radsum);
     if (F <= 0.0) return;
-    double en[3];
-    for (int k = 0; k < 3; ++k) en[k] = c ? c->n[k] : scdata.delta[k] / r;
+    double en[3];  // (c->normal() gives the same bits)
+    for (int k = 0; k < 3; ++k) en[k] = scdata.delta[k] / r;
     apply_attraction(F, en, i_forces, j_forces);
     scdata.has_force_update = true;
   }

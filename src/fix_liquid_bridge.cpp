@@ -708,7 +708,9 @@ void FixLiquidBridge::bridge_rows(std::vector<BridgeRow>& rows) {
     BridgeRow row;
     row.tag_i = tag[c.i];
     row.tag_j = tag[c.j];
-    for (int k = 0; k < 3; ++k) row.point[k] = x[c.i][k] - c.n[k] * (radius[c.i] + 0.5 * c.gap);
+    double n[3];
+    c.normal(n);
+    for (int k = 0; k < 3; ++k) row.point[k] = x[c.i][k] - n[k] * (radius[c.i] + 0.5 * c.gap);
     row.volume = *c.volume;
     row.gap = c.gap;
     row.pressure = contact_->laplace_pressure(type[c.i], type[c.j], radius[c.i], radius[c.j],

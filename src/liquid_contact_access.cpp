@@ -52,7 +52,7 @@ bool ContactAccess::pair_list_matches_a_pass() {
   size_t k = 0;
   while (k < own.size() && k < pair.size() && own[k].i == pair[k].i && own[k].j == pair[k].j &&
          own[k].volume == pair[k].volume && own[k].r == pair[k].r && own[k].gap == pair[k].gap &&
-         own[k].n[0] == pair[k].n[0] && own[k].n[1] == pair[k].n[1] && own[k].n[2] == pair[k].n[2])
+         own[k].d[0] == pair[k].d[0] && own[k].d[1] == pair[k].d[1] && own[k].d[2] == pair[k].d[2])
     ++k;
   return k == own.size() && k == pair.size();
 }

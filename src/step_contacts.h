@@ -14,8 +14,8 @@ namespace liquid {
 
 /// One pair of the step (capillary/contact_network.h): i is owned, j owned
 /// or ghost (the neighbour list's order and indices). The geometry is
-/// computed exactly as the fix's own pass computes it (n = d / r), so either
-/// source gives the same bits.
+/// computed exactly as the fix's own pass computes it (r = sqrt(rsq), n = d / r
+/// where needed), so either source gives the same bits.
 using StepContact = capillary::Contact;
 
 /// The capillary force of touching bridges, kept between steps (issue 25):
@@ -85,7 +85,7 @@ class StepContacts {
   }
   /// A pair the pair loop visits: kept if it touches or holds a bridge,
   /// both grains in the group (the fix's own selection). Returns the entry
-  /// (its r and n for the caller's force), or nullptr if the pair is not kept.
+  /// (its r for the caller's force), or nullptr if the pair is not kept.
   const StepContact* record(int i, int j, double* volume, const double d[3], double rsq,
                             double radsum) {
     if (!recording_ || !(mask_[i] & groupbit_) || !(mask_[j] & groupbit_)) return nullptr;

@@ -16,12 +16,14 @@
 namespace capillary {
 
 /// One bridged or touching pair of the step: i is an owned grain, j owned or
-/// a ghost (indices into the per-grain arrays). n = d / r, d = x_i - x_j.
+/// a ghost (indices into the per-grain arrays). d = x_i - x_j; the unit
+/// vector n = d / r is computed where a stage needs it (normal()): ruptures
+/// and their sharing, a few pairs per step, not the many touching ones.
 struct Contact {
   int i, j;           // grain indices
   bool j_owned;
   double* volume;     // the bridge volume (0: no bridge), where it lives
-  double n[3];        // unit vector from j to i
+  double d[3];        // x_i - x_j
   double r, gap;      // centre distance, surface gap (< 0: overlap)
   // The Laplace pressure, kept for the volume it was computed at.
   double pressure = 0.0, pressure_volume = -1.0;
@@ -30,11 +32,17 @@ struct Contact {
   double ends() const { return j_owned ? 1.0 : 0.5; }
 
   /// d = x_i - x_j, rsq = |d|^2, radsum = R_i + R_j.
-  Contact(int i_, int j_, bool j_owned_, double* volume_, const double d[3], double rsq,
+  Contact(int i_, int j_, bool j_owned_, double* volume_, const double d_[3], double rsq,
           double radsum)
-      : i(i_), j(j_), j_owned(j_owned_), volume(volume_), r(std::sqrt(rsq)) {
+      : i(i_), j(j_), j_owned(j_owned_), volume(volume_), d{d_[0], d_[1], d_[2]},
+        r(std::sqrt(rsq)), gap(r - radsum) {}
+
+  /// The unit vector from j to i, n = d / r, and the one from i to j, -n.
+  void normal(double n[3]) const {
     for (int k = 0; k < 3; ++k) n[k] = d[k] / r;
-    gap = r - radsum;
+  }
+  void toward_j(double t[3]) const {
+    for (int k = 0; k < 3; ++k) t[k] = -(d[k] / r);
   }
 };
 

@@ -143,9 +143,13 @@ void MigrationStages::find_ruptures_and_contacts(std::vector<Contact>& contacts,
     if (c.gap > 0.0) {  // only a separated bridge can rupture
       if (!check_in_reach(reach, law_, c, V, radius)) outgrowth_.add(V);
       if (law_.ruptured(c, V)) {
-        const double toward_j[3] = {-c.n[0], -c.n[1], -c.n[2]};
+        double toward_j[3], toward_i[3];
+        c.toward_j(toward_j);
         record_event(c.i, toward_j, 0.5 * V);
-        if (c.j_owned) record_event(c.j, c.n, 0.5 * V);
+        if (c.j_owned) {
+          c.normal(toward_i);
+          record_event(c.j, toward_i, 0.5 * V);
+        }
         counts[0] += c.ends();
         *c.volume = 0.0;
         continue;
@@ -176,12 +180,14 @@ void MigrationStages::redistribute_ruptured_liquid(std::vector<Contact>& contact
     if (!(has_events(c.i) || (c.j_owned && has_events(c.j))) || *c.volume <= 0.0) continue;
     const GrainEvents ev_i = events(c.i), ev_j = events(c.j);
     const double P = bridge_pressure(c);
-    const double toward_j[3] = {-c.n[0], -c.n[1], -c.n[2]};
+    double toward_j[3], toward_i[3];
+    c.toward_j(toward_j);
+    c.normal(toward_i);
     for (int k = 0; k < ev_i.count(); ++k)
       weight_sums_[c.i * kMaxEvents + k] += weight(c.i, toward_j, P, k);
     if (c.j_owned)
       for (int k = 0; k < ev_j.count(); ++k)
-        weight_sums_[c.j * kMaxEvents + k] += weight(c.j, c.n, P, k);
+        weight_sums_[c.j * kMaxEvents + k] += weight(c.j, toward_i, P, k);
   }
   // A grain with no other bridge keeps the liquid as film.
   for (int g : recorded_) {
@@ -196,11 +202,13 @@ void MigrationStages::redistribute_ruptured_liquid(std::vector<Contact>& contact
   for (Contact& c : contacts) {
     if (!(has_events(c.i) || has_events(c.j)) || *c.volume <= 0.0) continue;
     const double P = bridge_pressure(c);
-    const double toward_j[3] = {-c.n[0], -c.n[1], -c.n[2]};
+    double toward_j[3], toward_i[3];
+    c.toward_j(toward_j);
+    c.normal(toward_i);
     double received = 0.0;
     for (int end = 0; end < 2; ++end) {
       const int g = end == 0 ? c.i : c.j;
-      const double* dir = end == 0 ? toward_j : c.n;
+      const double* dir = end == 0 ? toward_j : toward_i;
       const GrainEvents ev = events(g);
       for (int k = 0; k < ev.count(); ++k) {
         const double A = weight_sums_[g * kMaxEvents + k];
