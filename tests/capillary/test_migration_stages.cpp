@@ -415,28 +415,39 @@ TEST(MigrationStages, ABridgeHeldInTwoCopiesGetsOneUpdate) {
   EXPECT_NEAR(net.total(), before, 1e-15 * before);
 }
 
-TEST(MigrationStages, ARuptureOfABridgeHeldInTwoCopiesGivesEachGrainItsHalfOnce) {
-  // The bridge 0 - 1 (two copies) ruptures; grain 0 has a bridge to 2, grain
-  // 1 one to 3: each takes exactly V/2, and the rupture counts once.
+// The bridge 0 - 1 of periodic_pair, held in two copies (0 - 5 and 1 - 4),
+// stretched past s_c; grain 0 has a bridge to 2, grain 1 one to 3, both
+// touching. The network's pointers, the exchange and the law with it.
+struct CopiedRupture {
+  static constexpr double V = 2e-11, V2 = 1e-11, V3 = 1e-11;
   Network net = periodic_pair(kStretched);
-  const double V = 2e-11, V2 = 1e-11, V3 = 1e-11;
-  net.x[2] = at(net.x[0], unit(0, 1, 0), 2 * R + kTouch);  // 2 touches 0 here
-  double* a = net.add(0, 5, V);
-  double* b = net.add(1, 4, V);
-  double* b2 = net.add(0, 2, V2);
-  double* b3 = net.add(1, 3, V3);
+  double *a, *b, *b2, *b3;
   MirrorExchange exchange;
-  exchange.ghost_of = {{4, 0}, {5, 1}};
-  SimpleLaw law(kGamma, kA, kSc);
-  MigrationStages stages(law, exchange);
-  const double before = net.total();
-  const auto done = stages.step(net.contacts, net.grains(), params());
+  SimpleLaw law{kGamma, kA, kSc};
+  CopiedRupture() {
+    net.x[2] = at(net.x[0], unit(0, 1, 0), 2 * R + kTouch);  // 2 touches 0 here
+    a = net.add(0, 5, V);
+    b = net.add(1, 4, V);
+    b2 = net.add(0, 2, V2);
+    b3 = net.add(1, 3, V3);
+    exchange.ghost_of = {{4, 0}, {5, 1}};
+  }
+};
+
+TEST(MigrationStages, ARuptureOfABridgeHeldInTwoCopiesGivesEachGrainItsHalfOnce) {
+  // The bridge 0 - 1 (two copies) ruptures: grains 0 and 1 each give
+  // exactly V/2 to their other bridge, and the rupture counts once.
+  CopiedRupture n;
+  const double V = n.V;
+  MigrationStages stages(n.law, n.exchange);
+  const double before = n.net.total();
+  const auto done = stages.step(n.net.contacts, n.net.grains(), params());
   EXPECT_EQ(done.ruptures, 1.0);  // two copies of one bridge, half each
-  EXPECT_EQ(*a, 0.0);
-  EXPECT_EQ(*b, 0.0);
-  EXPECT_NEAR(*b2, V2 + 0.5 * V, 1e-15 * V);
-  EXPECT_NEAR(*b3, V3 + 0.5 * V, 1e-15 * V);
-  EXPECT_NEAR(net.total(), before, 1e-15 * before);
+  EXPECT_EQ(*n.a, 0.0);
+  EXPECT_EQ(*n.b, 0.0);
+  EXPECT_NEAR(*n.b2, n.V2 + 0.5 * V, 1e-15 * V);
+  EXPECT_NEAR(*n.b3, n.V3 + 0.5 * V, 1e-15 * V);
+  EXPECT_NEAR(n.net.total(), before, 1e-15 * before);
 }
 
 TEST(MigrationStages, AStepStartsWithoutTheEventsOfTheLast) {
@@ -445,17 +456,9 @@ TEST(MigrationStages, AStepStartsWithoutTheEventsOfTheLast) {
   // copies, every row and flag is clear again, also where the grains shrank
   // to the owned ones and grew back. A rupture of the next step then shares
   // only its own events: grain 1, without one now, keeps its bridge.
-  Network net = periodic_pair(kStretched);
-  const double V = 2e-11, V2 = 1e-11, V3 = 1e-11;
-  net.x[2] = at(net.x[0], unit(0, 1, 0), 2 * R + kTouch);
-  net.add(0, 5, V);
-  net.add(1, 4, V);
-  double* b2 = net.add(0, 2, V2);
-  double* b3 = net.add(1, 3, V3);
-  MirrorExchange exchange;
-  exchange.ghost_of = {{4, 0}, {5, 1}};
-  SimpleLaw law(kGamma, kA, kSc);
-  MigrationStages stages(law, exchange);
+  CopiedRupture n;
+  Network& net = n.net;
+  MigrationStages stages(n.law, n.exchange);
   stages.step(net.contacts, net.grains(), params());
   for (int g : {0, 1, 4, 5}) ASSERT_TRUE(stages.has_events(g)) << g;  // (the step had them)
   capillary::Grains owned_only = net.grains();
@@ -467,14 +470,14 @@ TEST(MigrationStages, AStepStartsWithoutTheEventsOfTheLast) {
     EXPECT_FALSE(stages.has_events(g)) << g;
   }
   // Next step: 0 - 2 stretched past s_c; 0's only other bridges are gone.
-  net.x[2] = at(net.x[0], unit(0, 1, 0), 2 * R + kStretched);
-  net.contacts[2] = Contact(0, 2, true, b2, std::array<double, 3>{0, -(2 * R + kStretched), 0}.data(),
-                            (2 * R + kStretched) * (2 * R + kStretched), 2 * R);
-  const double b2_before = *b2, b3_before = *b3;
+  const double s = 2 * R + kStretched;
+  net.x[2] = at(net.x[0], unit(0, 1, 0), s);
+  net.contacts[2] = Contact(0, 2, true, n.b2, std::array<double, 3>{0, -s, 0}.data(), s * s, 2 * R);
+  const double b2_before = *n.b2, b3_before = *n.b3;
   const auto done = stages.step(net.contacts, net.grains(), params());
   EXPECT_EQ(done.ruptures, 1.0);
-  EXPECT_EQ(*b2, 0.0);
-  EXPECT_EQ(*b3, b3_before);           // no stale event of grain 1 reached it
+  EXPECT_EQ(*n.b2, 0.0);
+  EXPECT_EQ(*n.b3, b3_before);  // no stale event of grain 1 reached it
   EXPECT_EQ(net.film[0] + net.film[2], b2_before);  // both halves became film
   EXPECT_EQ(stages.events(0).count(), 1);
 }
