@@ -505,6 +505,12 @@ void FixLiquidBridge::post_run() {
             reach_.widenings());
     fprintf(screen, "fix liquid/bridge: reach %s: %s\n", settings_.reach_name(),
             reach_follows_bridges_ ? "follows the bridges" : "max_bridge_volume's throughout");
+    // (waits for the other ranks included: where the ranks' work differs,
+    // the first exchange after the pair loop takes the difference)
+    const liquid::LiggghtsExchange::Timing& t = exchange_.timing();
+    fprintf(screen, "fix liquid/bridge: exchanges on rank 0 so far: %ld forwards %.3g s, "
+            "%ld sums and maxima %.3g s\n", t.forwards, t.forward_seconds, t.reductions,
+            t.reduction_seconds);
   }
   if (!ledger_.initialized || !pair_) {
     access_.history_left_list();

@@ -17,8 +17,22 @@ LiggghtsExchange::LiggghtsExchange(LAMMPS_NS::Fix* fix, LAMMPS_NS::Comm* comm, M
 
 int LiggghtsExchange::max_stride() { return capillary::GrainEvents::kStride; }
 
+namespace {
+// Adds the wall time from its construction to its end to `seconds`.
+class Stopwatch {
+ public:
+  Stopwatch(double& seconds, long& calls) : seconds_(seconds), start_(MPI_Wtime()) { ++calls; }
+  ~Stopwatch() { seconds_ += MPI_Wtime() - start_; }
+
+ private:
+  double& seconds_;
+  double start_;
+};
+}  // namespace
+
 void LiggghtsExchange::forward(double* per_grain, int stride,
                                const std::vector<int>& vector_offsets) {
+  Stopwatch clock(timing_.forward_seconds, timing_.forwards);
   rows_ = per_grain;
   stride_ = stride;
   fix_->comm_forward = stride;
@@ -32,6 +46,7 @@ void LiggghtsExchange::forward_rows(double* per_grain, int stride, RowLength len
     forward(per_grain, stride, vector_offsets);
     return;
   }
+  Stopwatch clock(timing_.forward_seconds, timing_.forwards);
   rows_ = per_grain;
   stride_ = stride;
   length_ = length;
@@ -111,14 +126,17 @@ void LiggghtsExchange::unpack_rows_in_use(int n, int first, const double* buf) {
 }
 
 void LiggghtsExchange::sum(double* values, int n) {
+  Stopwatch clock(timing_.reduction_seconds, timing_.reductions);
   MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_SUM, world_);
 }
 
 void LiggghtsExchange::max(double* values, int n) {
+  Stopwatch clock(timing_.reduction_seconds, timing_.reductions);
   MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_MAX, world_);
 }
 
 std::vector<int> LiggghtsExchange::gather_all(const std::vector<int>& mine) {
+  Stopwatch clock(timing_.reduction_seconds, timing_.reductions);
   int nprocs = 1;
   MPI_Comm_size(world_, &nprocs);
   int n = static_cast<int>(mine.size());

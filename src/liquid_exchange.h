@@ -45,6 +45,14 @@ class LiggghtsExchange : public capillary::Exchange {
   void unpack(int n, int first, const double* buf);
   /// The largest stride any stage forwards.
   static int max_stride();
+
+  /// Wall time spent in the exchanges so far on this rank, waits for the
+  /// other ranks included (LIQUID_FIX_STATS reports it).
+  struct Timing {
+    long forwards = 0, reductions = 0;  // forward / forward_rows; sum / max / gather_all
+    double forward_seconds = 0.0, reduction_seconds = 0.0;
+  };
+  const Timing& timing() const { return timing_; }
   /// The fix's comm_forward between stages, from which LIGGGHTS sizes its
   /// buffers at init: room for forward_rows' messages (a row in use takes
   /// its index and length besides its values).
@@ -63,6 +71,7 @@ class LiggghtsExchange : public capillary::Exchange {
   int stride_ = 0;
   RowLength length_ = nullptr;  // set: forward_rows' messages
   bool whole_rows_ = false;     // LIQUID_DENSE_EXCHANGE
+  Timing timing_;
 };
 
 }  // namespace liquid

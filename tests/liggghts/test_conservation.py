@@ -191,6 +191,7 @@ def test_one_and_two_ranks_agree_bridge_by_bridge():
 
 
 CONTACT_LISTS = re.compile(r"contact lists: (\d+) steps from the pair loop, (\d+) by a pass of the fix")
+EXCHANGES = re.compile(r"exchanges on rank 0 so far: (\d+) forwards (\S+) s, (\d+) sums and maxima (\S+) s")
 
 
 def assert_pair_lists_checked(run, nsteps):
@@ -219,6 +220,14 @@ def test_pair_loop_contact_list_is_the_fix_pass(model, nprocs, monkeypatch):
     run = run_deck("wet_shear.in", nprocs, dict(SHEAR, nsteps=nsteps, model=model, **extra))
     assert_pair_lists_checked(run, nsteps)
     assert run.last("f_liquid[5]") > 100, "the check needs ruptures"
+    # LIQUID_FIX_STATS also times the fix's exchanges: M2 sums its step's
+    # counts every step and forwards rows on the steps with events; M1
+    # sums at least once per solve (a few per pass)
+    forwards, forward_s, reductions, reduction_s = EXCHANGES.findall(run.output)[-1]
+    assert int(reductions) >= (nsteps if model == "migration" else nsteps // 5), reductions
+    assert float(forward_s) >= 0.0 and float(reduction_s) > 0.0
+    if model == "migration":
+        assert int(forwards) > 0, forwards
 
 
 # --- restart files written during a run ---------------------------------------
