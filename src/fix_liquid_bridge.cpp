@@ -163,6 +163,7 @@ void FixLiquidBridge::pre_delete(bool unfixflag) {
   if (!unfixflag) return;  // LIGGGHTS is shutting down or clearing
   liquid::ReplacedState st;
   st.lmp = lmp;
+  flush_formations();
   record_state_context();
   st.global = ledger_.state(settings_.formation_volume);
   st.before = ledger_.snapshot();
@@ -635,9 +636,16 @@ void FixLiquidBridge::migration_step() {
   run_stage([&] {
     const capillary::MigrationCounts done = migration_.step(access_.contacts(), grains(), params);
     ledger_.ruptures += done.ruptures;
-    ledger_.formations += done.formations;
+    formations_pending_ += done.formations;  // (this rank's share; summed when read)
     widen_reach(done.outgrown_volume);
   });
+}
+
+void FixLiquidBridge::flush_formations() {
+  double formed = formations_pending_;
+  exchange_.sum(&formed, 1);
+  ledger_.formations += formed;
+  formations_pending_ = 0.0;
 }
 
 // M1 (capillary/suction_stage.h): a solve every `every` steps, with the
@@ -667,6 +675,7 @@ void FixLiquidBridge::suction_step(bool solve) {
 
 
 void FixLiquidBridge::vector_values(double* values) {
+  flush_formations();
   double in_bridges = 0.0, in_films = 0.0, nbridges = 0.0, total = 0.0;
   if (pair_) total = bookkeeping_.totals(film_, in_bridges, in_films, nbridges);
   values[TOTAL_LIQUID] = total;
@@ -683,6 +692,7 @@ void FixLiquidBridge::vector_values(double* values) {
 }
 
 double FixLiquidBridge::compute_vector(int n) {
+  flush_formations();
   switch (n) {  // the counters need no pass over the bridges
     case RUPTURES: return ledger_.ruptures;
     case FORMATIONS: return ledger_.formations;
@@ -788,6 +798,7 @@ int FixLiquidBridge::maxsize_restart() { return 2; }
 void FixLiquidBridge::write_restart(FILE* fp) {
   // (every processor, before LIGGGHTS packs the grains' per-atom data)
   access_.store_history_with_grains();
+  flush_formations();
   record_state_context();
   const std::vector<double> state = ledger_.state(settings_.formation_volume);
   if (comm->me == 0) {

@@ -143,6 +143,9 @@ class FixLiquidBridge : public Fix {
   bool check_contacts_ = false;    // LIQUID_FIX_CHECK_CONTACTS: compare both lists
   bool reach_follows_bridges_ = false;  // `reach`, resolved at every init
   int table_nodes_at_init_ = 0;    // Young-Laplace nodes built by init (LIQUID_FIX_STATS)
+  // M2's formations on this rank since the ledger's count was last summed
+  // (flush_formations): M2's step makes one sum over the ranks, not two.
+  double formations_pending_ = 0.0;
 
   liquid::OutputFile output_;      // `file PATH N`
   std::string adopted_file_path_;  // file of the fix this one replaced
@@ -165,6 +168,9 @@ class FixLiquidBridge : public Fix {
   void initialise_bridges();
   void check_film_flow_stability();
   void migration_step();
+  /// Adds every rank's pending formations to the ledger (collective: every
+  /// caller runs on all ranks, as thermo, variables and restarts do).
+  void flush_formations();
   void suction_step(bool solve);
   void collect_step_contacts();
   capillary::Grains grains();

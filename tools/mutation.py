@@ -66,6 +66,7 @@ U_REACH_MODE = ("gtest", "ReachMode.*")
 U_WILLETT = ("gtest", "WillettFullFit.*")
 REACH_AUTO = ("pytest", "test_pair_loop.py", "reach_auto")
 EVENTS_SPARSE = ("pytest", "test_conservation.py", "events_sent")
+BRIDGE_COUNT = ("pytest", "test_conservation.py", "bridge_count_follows")
 
 MS = "src/capillary/migration_stages.cpp"
 SS = "src/capillary/suction_stage.cpp"
@@ -245,6 +246,19 @@ MUTATIONS = [
     ("pair_loop_compaction_leaves_history_behind", PL,
      "          for (int d = 0; d < dnum; ++d) history_i[dnum * kept + d] = history_i[dnum * jj + d];\n",
      "", [PAIR_LOOP]),
+    # M2's formations summed over the ranks when read, not every step
+    ("formations_not_summed_for_a_restart", FX,
+     "  access_.store_history_with_grains();\n  flush_formations();\n",
+     "  access_.store_history_with_grains();\n",
+     [("pytest", "test_conservation.py", "restart_written_in_a_run")]),
+    ("formations_not_summed_for_thermo", FX,
+     "double FixLiquidBridge::compute_vector(int n) {\n  flush_formations();\n",
+     "double FixLiquidBridge::compute_vector(int n) {\n",
+     [BRIDGE_COUNT, HANDOFF]),
+    ("formations_summed_twice", MS,
+     "  return formed;  // (a count in halves: any sum of shares is exact)",
+     "  exchange_.sum(&formed, 1);\n  return formed;",
+     [BRIDGE_COUNT]),
     # the reach that follows the bridges (fix liquid/bridge `reach bridges`)
     ("reach_never_widens", FX,
      "  if (outgrown_volume <= 0.0) return;\n", "  return;\n",

@@ -268,8 +268,7 @@ double MigrationStages::formation_stage(std::vector<Contact>& contacts, const Gr
       *c.volume *= 1.0 - draw_i - draw_j;
     }
   }
-  exchange_.sum(&formed, 1);
-  return formed;
+  return formed;  // (a count in halves: any sum of shares is exact)
 }
 
 /* ------------------------- film flow ------------------------------------- */

@@ -59,7 +59,10 @@ struct MigrationParams {
   Reach reach;                    ///< where bridges must rupture
 };
 
-/// What one step did, summed over all processors (each bridge once).
+/// What one step did: ruptures and the outgrown volume summed over all
+/// processors (each bridge once); formations this processor's share (the
+/// caller sums them when it reports them, so that a step needs one sum over
+/// the processors, not two).
 struct MigrationCounts {
   double ruptures = 0.0, formations = 0.0;
   /// The largest bridge that outgrew the working reach (Reach::limit), 0 if none.
@@ -98,7 +101,8 @@ class MigrationStages {
   /// ones formation draws from), after a redistribution; 0 at the others.
   void sum_bridges_per_grain(const std::vector<Contact>& contacts, const Grains& grains);
   /// New contacts take the films of their ends, then formation_draw() from
-  /// the ends' bridges. Returns the bridges formed (all processors).
+  /// the ends' bridges. Returns this processor's share of the bridges
+  /// formed (each counted once over all processors).
   double formation_stage(std::vector<Contact>& contacts, const Grains& grains,
                          double formation_volume);
   /// dV = mu dt sum_k (P_k - P) over the bridges k sharing a grain.

@@ -73,6 +73,29 @@ def test_events_sent_only_for_the_grains_that_have_them(nprocs, monkeypatch):
 
 
 @pytest.mark.parametrize("nprocs", [1, 2])
+def test_bridge_count_follows_formations_and_ruptures(nprocs, tmp_path):
+    """Bridges come only by formation and go only by rupture or a dropped
+    history: at every thermo row, bridges = initial + formations - ruptures -
+    lost, exactly (counts in halves of pairs held in two copies). M2 sums its
+    formations over the ranks only when they are read (fix liquid/bridge's
+    flush_formations): the counters stand first in the row here, so that no
+    other column's sum comes before them."""
+    text = (DECKS / "wet_shear.in").read_text()
+    old = [line for line in text.splitlines() if line.startswith("thermo_style")]
+    assert len(old) == 1
+    text = text.replace(old[0], "variable lost equal f_liquid[11]\n"
+                        "thermo_style    custom step f_liquid[6] f_liquid[5] v_lost f_liquid[4] f_liquid[1]")
+    run = run_deck(write_deck(text, tmp_path), nprocs, dict(SHEAR, nsteps=10000, thermo_every=500),
+                   workdir=str(tmp_path))
+    assert run.returncode == 0, run.output[-3000:]
+    rows = run.thermo
+    assert rows[-1]["f_liquid[6]"] > 100 and rows[-1]["f_liquid[5]"] > 100, rows[-1]
+    initial = rows[0]["f_liquid[4]"]
+    for r in rows:
+        assert r["f_liquid[4]"] == initial + r["f_liquid[6]"] - r["f_liquid[5]"] - r["v_lost"], r
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
 def test_restart_keeps_every_bridge_and_film(nprocs):
     first = run_deck("wet_shear.in", nprocs, dict(SHEAR, nsteps=10000))
     assert_conserved(first)
@@ -261,6 +284,7 @@ def test_restart_written_in_a_run_holds_its_own_steps_bridges(nprocs, tmp_path):
                         "c_br[6] c_br[7] c_br[8] c_br[9]\n"
                         'dump_modify each format "%.0f %.0f %.15e %.15e %.15e %.15e %.15e %.15e %.15e"\n'
                         "restart 1 ${dumpdir}/in_run.*\n"
+                        "thermo 1\n"
                         "run " + str(WINDOW) + "\n")
     first = run_deck(write_deck(text, tmp_path), nprocs, dict(SHORT, nsteps=N_WRITE),
                      workdir=str(tmp_path))
@@ -283,6 +307,11 @@ def test_restart_written_in_a_run_holds_its_own_steps_bridges(nprocs, tmp_path):
         assert s_run == s_read == step
         assert set(read_bridges) == set(run_bridges), (step, sorted(set(read_bridges) ^ set(run_bridges))[:6])
         assert all(read_bridges[k] == run_bridges[k] for k in run_bridges), step  # bit for bit
+        # and the counters of its own step (M2 sums its formations over the
+        # ranks when a restart is written, not at every step)
+        want = [r for r in first.thermo if r["Step"] == step][-1]
+        got = [r for r in back.thermo if r["Step"] == step][0]
+        assert (got["f_liquid[5]"], got["f_liquid[6]"]) == (want["f_liquid[5]"], want["f_liquid[6]"]), step
         _, before = volumes(tmp_path / ("run_%d.dump" % (step - 1)))
         changed += before != run_bridges
     assert changed >= 3, changed  # steps whose bridges differed from the step before
