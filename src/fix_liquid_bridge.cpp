@@ -692,10 +692,9 @@ void FixLiquidBridge::vector_values(double* values) {
 }
 
 double FixLiquidBridge::compute_vector(int n) {
-  flush_formations();
   switch (n) {  // the counters need no pass over the bridges
     case RUPTURES: return ledger_.ruptures;
-    case FORMATIONS: return ledger_.formations;
+    case FORMATIONS: flush_formations(); return ledger_.formations;
     case SUCTION_PRESSURE: return ledger_.suction_pressure;
     case ADDED: return ledger_.added;
     case REMOVED: return ledger_.removed;
